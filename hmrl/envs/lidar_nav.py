@@ -1,0 +1,298 @@
+"""``LidarNavEnv``: N differential-drive robots with 180-degree lidars, natively batched in TorchRL.
+
+Per step (all robots at once): the actor-space action is mapped by Eq. (2), delayed by the
+command latency, perturbed by Gaussian noise, integrated with unicycle kinematics; then one
+lidar cast for every robot, the termination checks and the reward of Eqs. (4)-(5).
+
+Keys (``N`` = number of robots; world frame = the arena's frame):
+
+================================  =========  ===============================================
+key                               shape      meaning
+================================  =========  ===============================================
+``"action"``                      [N, 2]     actor space, [-1, 1]^2 (Eq. 2 maps it)
+``("nav", "sectors")``            [N, 20]    noisy sector minima (m), right to left
+``("nav", "goal_polar")``         [N, 2]     goal distance (m), bearing (rad, robot frame)
+``("nav", "last_action")``        [N, 2]     last commanded (v m/s, omega rad/s)
+``("lidar", "ranges")``           [N, B]     noisy ranges of all beams (m), right to left
+``"pose"``                        [N, 3]     x, y (m), yaw (rad), world frame
+``"goal_xy"``                     [N, 2]     global goal, world frame (m)
+``("info", "success")`` etc.      [N, 1]     success / collision / timeout flags of the step
+``"reward"``, ``"done"``, ...     [N, 1]
+================================  =========  ===============================================
+
+The 24-dim ``"observation"`` of the paper is built by :func:`hmrl.envs.nav_observation`, a
+transform, so that goal substitution (LTP) can act on ``("nav", "goal_polar")`` before it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+from tensordict import TensorDict, TensorDictBase
+from torchrl.data import Bounded, Categorical, Composite, Unbounded
+from torchrl.envs import EnvBase
+
+from hmrl.envs.config import EnvConfig
+from hmrl.envs.scenarios import Arena, Scenario, ScenarioSource, make_scenario_source
+from hmrl.envs.world import ArenaWorld
+from hmrl.geometry import (
+    action_to_velocity,
+    beam_angles,
+    box_distance,
+    cylinder_distance,
+    goal_polar,
+    sector_minima,
+    unicycle_step,
+)
+from hmrl.reward import navigation_reward
+
+__all__ = ["LidarNavEnv"]
+
+# padding rows: degenerate obstacles far outside every arena
+_BOX_PAD = np.array([1.0e6, 1.0e6, 0.0, 0.0, 0.0])
+_CYLINDER_PAD = np.array([1.0e6, 1.0e6, 0.0])
+
+
+def _put_rows(table: np.ndarray, i: int, rows: np.ndarray, pad: np.ndarray) -> np.ndarray:
+    """Write ``rows`` as robot ``i``'s obstacles in the padded ``[N, K, D]`` table."""
+    if len(rows) > table.shape[1]:
+        extra = np.broadcast_to(pad, (table.shape[0], len(rows) - table.shape[1], len(pad)))
+        table = np.concatenate((table, extra), axis=1)
+    table[i] = pad
+    table[i, : len(rows)] = rows
+    return table
+
+
+class LidarNavEnv(EnvBase):
+    """Batched lidar navigation in pybullet (one DIRECT client, one ray batch per step).
+
+    Args:
+        num_robots: N, the batch size; every robot has its own arena.
+        config: :class:`~hmrl.envs.config.EnvConfig`.
+        scenario_source: where scenarios come from; default from ``config.scenario``.
+        seed: seeds scenario sampling (one stream per robot) and the noise.
+        device: torch device of the output TensorDicts.
+
+    The simulation state is kept in float64 numpy arrays (cheap small-array maths); outputs are
+    float32 tensors.
+    """
+
+    batch_locked = True
+
+    def __init__(
+        self,
+        num_robots: int = 1,
+        config: EnvConfig | None = None,
+        scenario_source: ScenarioSource | None = None,
+        seed: int | None = None,
+        device: str | torch.device = "cpu",
+    ) -> None:
+        if not isinstance(num_robots, int) or num_robots < 1:
+            raise ValueError(f"num_robots must be an int >= 1, got {num_robots!r}")
+        super().__init__(batch_size=torch.Size([num_robots]), device=device)
+        self.config = config = config or EnvConfig()
+        self.num_robots = n = num_robots
+        self.scenario_source = scenario_source or make_scenario_source(config.scenario)
+        lidar = config.lidar
+        self.world = ArenaWorld(n, lidar.max_range, lidar.height, lidar.num_threads,
+                                lidar.cylinder_segments)
+        self._beam_angles = beam_angles(lidar.num_beams, lidar.fov)
+        self._all = np.arange(n)
+        self._pose = np.zeros((n, 3))
+        self._goal = np.zeros((n, 2))
+        self._last_cmd = np.zeros((n, 2))
+        self._queue = np.zeros((n, config.robot.latency_steps, 2))  # commands not yet executed
+        self._steps = np.zeros(n, dtype=np.int64)
+        self._ranges = np.zeros((n, lidar.num_beams))  # observed (noisy) ranges
+        self._flags = np.zeros((n, 3), dtype=bool)  # success, collision, timeout
+        # obstacles of all arenas, padded to equal counts, for the exact contact check
+        self._boxes = np.tile(_BOX_PAD, (n, 1, 1))
+        self._cylinders = np.tile(_CYLINDER_PAD, (n, 1, 1))
+        self.scenarios: list[Scenario | None] = [None] * n
+        self._make_specs()
+        self._set_seed(seed)
+
+    # ------------------------------------------------------------------ specs
+    def _make_specs(self) -> None:
+        n, cfg = self.num_robots, self.config
+        bs = self.batch_size
+        r = cfg.lidar.max_range
+        flt = torch.float32
+
+        def flag():
+            return Categorical(2, shape=(n, 1), dtype=torch.bool)
+
+        self.observation_spec = Composite(
+            nav=Composite(
+                sectors=Bounded(0.0, r, shape=(n, cfg.lidar.num_sectors), dtype=flt),
+                goal_polar=Unbounded(shape=(n, 2), dtype=flt),
+                last_action=Unbounded(shape=(n, 2), dtype=flt),
+                shape=bs,
+            ),
+            lidar=Composite(ranges=Bounded(0.0, r, shape=(n, cfg.lidar.num_beams), dtype=flt),
+                            shape=bs),
+            pose=Unbounded(shape=(n, 3), dtype=flt),
+            goal_xy=Unbounded(shape=(n, 2), dtype=flt),
+            info=Composite(success=flag(), collision=flag(), timeout=flag(), shape=bs),
+            shape=bs,
+        )
+        self.action_spec = Bounded(-1.0, 1.0, shape=(n, 2), dtype=flt)
+        self.reward_spec = Unbounded(shape=(n, 1), dtype=flt)
+        self.done_spec = Composite(done=flag(), terminated=flag(), truncated=flag(), shape=bs)
+
+    # ------------------------------------------------------------------ seeding
+    def _set_seed(self, seed: int | None) -> None:
+        children = np.random.SeedSequence(seed).spawn(self.num_robots + 1)
+        self._scenario_rngs = [np.random.default_rng(c) for c in children[:-1]]
+        self._noise_rng = np.random.default_rng(children[-1])
+
+    # ------------------------------------------------------------------ geometry helpers
+    def _install_arena(self, i: int, arena: Arena) -> None:
+        if self.world.arenas[i] is not arena:
+            self.world.set_arena(i, arena)
+        self._boxes = _put_rows(self._boxes, i, arena.boxes, _BOX_PAD)
+        self._cylinders = _put_rows(self._cylinders, i, arena.cylinders, _CYLINDER_PAD)
+
+    def _clearance(self) -> np.ndarray:
+        """Distance (m) from each robot centre to the nearest obstacle surface, ``[N]``."""
+        xy = self._pose[:, :2]
+        return np.minimum(box_distance(xy, self._boxes).min(-1),
+                          cylinder_distance(xy, self._cylinders).min(-1))
+
+    def _scan(self, idx: np.ndarray) -> np.ndarray:
+        """True (noise-free) ranges ``[len(idx), B]`` (m) for the robots ``idx``."""
+        pose = self._pose[idx]
+        return self.world.cast(idx, pose[:, :2], pose[:, 2:3] + self._beam_angles)
+
+    def _noisy(self, value: np.ndarray, std: float, clip: float) -> np.ndarray:
+        if std == 0:
+            return value
+        noise = self._noise_rng.standard_normal(value.shape) * std
+        return value + np.clip(noise, -clip, clip)
+
+    def _observe(self, idx: np.ndarray, true_ranges: np.ndarray) -> None:
+        noise = self.config.noise
+        self._ranges[idx] = np.clip(self._noisy(true_ranges, noise.range_std, noise.range_clip),
+                                    0.0, self.config.lidar.max_range)
+
+    # ------------------------------------------------------------------ TorchRL API
+    def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
+        mask = None if tensordict is None else tensordict.get("_reset", None)
+        if mask is None:
+            idx = self._all
+        else:
+            idx = np.flatnonzero(mask.reshape(self.num_robots).cpu().numpy())
+        for i in idx:
+            scenario = self.scenario_source.sample(self._scenario_rngs[i])
+            self.scenarios[i] = scenario
+            self._install_arena(int(i), scenario.arena)
+            self._pose[i] = scenario.start
+            self._goal[i] = scenario.goal
+        if len(idx):
+            self._last_cmd[idx] = 0.0
+            self._queue[idx] = 0.0
+            self._steps[idx] = 0
+            self._flags[idx] = False
+            self._observe(idx, self._scan(idx))
+        return self._output(np.zeros(self.num_robots, dtype=bool))
+
+    def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
+        cfg = self.config
+        command = action_to_velocity(self._checked_action(tensordict), cfg.robot.v_max,
+                                     cfg.robot.w_max)
+        if cfg.robot.latency_steps:
+            executed = self._queue[:, 0].copy()
+            self._queue[:, :-1] = self._queue[:, 1:]
+            self._queue[:, -1] = command
+        else:
+            executed = command
+        executed = self._noisy(executed, cfg.noise.action_std, cfg.noise.action_clip)
+        executed[:, 0] = np.clip(executed[:, 0], 0.0, cfg.robot.v_max)
+        executed[:, 1] = np.clip(executed[:, 1], -cfg.robot.w_max, cfg.robot.w_max)
+        self._pose = unicycle_step(self._pose, executed, cfg.robot.dt)
+        self._last_cmd = command
+        self._steps += 1
+
+        true_ranges = self._scan(self._all)
+        l_min = true_ranges.min(-1)
+        term = cfg.termination
+        to_goal = self._goal - self._pose[:, :2]
+        success = np.hypot(to_goal[:, 0], to_goal[:, 1]) < term.goal_radius
+        collision = (l_min < term.collision_range) | (self._clearance() < cfg.robot.radius)
+        collision &= ~success
+        terminated = success | collision
+        timeout = (self._steps >= term.max_steps) & ~terminated
+        reward = navigation_reward(executed, l_min, success, collision, cfg.reward)
+        self._observe(self._all, true_ranges)
+        self._flags = np.stack((success, collision, timeout), axis=-1)
+        out = self._output(terminated | timeout)
+        out.set("reward", torch.from_numpy(reward.astype(np.float32)).unsqueeze(-1))
+        out.set("terminated", torch.from_numpy(terminated).unsqueeze(-1))
+        out.set("truncated", torch.from_numpy(timeout).unsqueeze(-1))
+        return out
+
+    def _checked_action(self, tensordict: TensorDictBase) -> np.ndarray:
+        action = tensordict.get("action", None)
+        if action is None:
+            raise KeyError("LidarNavEnv.step: the input TensorDict has no 'action' entry")
+        expected = (self.num_robots, 2)
+        if tuple(action.shape) != expected:
+            raise ValueError(f"LidarNavEnv.step: 'action' must have shape {expected} "
+                             f"(robots, [v, omega] in actor space), got {tuple(action.shape)}")
+        action = action.detach().cpu().numpy().astype(np.float64)
+        finite = np.isfinite(action).all(-1)
+        if not finite.all():
+            raise ValueError("LidarNavEnv.step: non-finite (NaN/inf) action for robot(s) "
+                             f"{np.flatnonzero(~finite).tolist()}")
+        if self.config.out_of_bounds_action == "clip":
+            return np.clip(action, -1.0, 1.0)
+        worst = float(np.abs(action).max())
+        if worst > 1.0 + 1e-6:
+            raise ValueError(
+                f"LidarNavEnv.step: action outside [-1, 1] (|a| up to {worst:.4g}); clip it "
+                "in the policy (e.g. an exploration module with safe=True) or set "
+                "out_of_bounds_action='clip'"
+            )
+        return action
+
+    def _output(self, done: np.ndarray) -> TensorDictBase:
+        def f32(x: np.ndarray) -> torch.Tensor:
+            return torch.from_numpy(np.asarray(x, dtype=np.float32))
+
+        flags = torch.from_numpy(self._flags.copy())
+        return TensorDict(
+            {
+                "nav": {
+                    "sectors": f32(sector_minima(self._ranges, self.config.lidar.num_sectors)),
+                    "goal_polar": f32(goal_polar(self._pose, self._goal)),
+                    "last_action": f32(self._last_cmd),
+                },
+                "lidar": {"ranges": f32(self._ranges)},
+                "pose": f32(self._pose),
+                "goal_xy": f32(self._goal),
+                "info": {
+                    "success": flags[:, 0:1],
+                    "collision": flags[:, 1:2],
+                    "timeout": flags[:, 2:3],
+                },
+                "done": torch.from_numpy(done).unsqueeze(-1),
+            },
+            batch_size=self.batch_size,
+            device=self.device,
+        )
+
+    # ------------------------------------------------------------------ extras
+    @property
+    def step_count(self) -> np.ndarray:
+        """Steps taken in the current episode, per robot ``[N]``."""
+        return self._steps.copy()
+
+    def close(self, *, raise_if_closed: bool = True) -> None:
+        self.world.close()
+        super().close(raise_if_closed=raise_if_closed)
+
+    def __repr__(self) -> str:
+        c = self.config
+        return (f"LidarNavEnv(num_robots={self.num_robots}, beams={c.lidar.num_beams}, "
+                f"sectors={c.lidar.num_sectors}, dt={c.robot.dt}, "
+                f"scenario={type(self.scenario_source).__name__})")

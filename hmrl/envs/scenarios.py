@@ -1,0 +1,479 @@
+"""Arenas and scenarios: the procedural arena of the paper, and fixed maps from files.
+
+An :class:`Arena` is static geometry in the world frame (metres): oriented boxes and cylinders,
+plus the rectangle ``bounds`` in which starts and goals may be placed. A :class:`Scenario` is an
+arena with a start pose and a goal. A *scenario source* (:class:`ProceduralArena` or
+:class:`FixedMapSource`) draws a fresh scenario for every episode from a numpy ``Generator``.
+
+Map files (see ``docs/maps.md``):
+
+* a YAML list of primitives (``obstacles:`` with ``box`` / ``cylinder`` entries);
+* the ROS ``map_server`` format: a YAML with ``image``, ``resolution``, ``origin``, ``negate``,
+  ``occupied_thresh``, ``free_thresh`` next to a .pgm/.png occupancy image.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Protocol
+
+import numpy as np
+import yaml
+
+from hmrl.geometry import box_distance, cylinder_distance
+
+__all__ = [
+    "Arena",
+    "FixedMap",
+    "FixedMapSource",
+    "MapError",
+    "ProceduralArena",
+    "Scenario",
+    "ScenarioConfig",
+    "ScenarioError",
+    "ScenarioSource",
+    "load_map",
+    "make_scenario_source",
+]
+
+
+class MapError(ValueError):
+    """A map file is missing, malformed or unusable; the message names the file and the problem."""
+
+
+class ScenarioError(RuntimeError):
+    """No scenario satisfying the configured constraints could be sampled."""
+
+
+@dataclass(frozen=True)
+class Arena:
+    """Static geometry in the world frame.
+
+    ``boxes``: ``[K, 5]`` float64 array, rows ``(cx, cy, half_x, half_y, yaw)``;
+    ``cylinders``: ``[C, 3]`` rows ``(cx, cy, radius)``; ``bounds``: ``(xmin, ymin, xmax, ymax)``
+    of the region where starts and goals may be placed.
+    """
+
+    boxes: np.ndarray
+    cylinders: np.ndarray
+    bounds: tuple[float, float, float, float]
+    name: str = "arena"
+
+    def clearance(self, points) -> np.ndarray:
+        """Distance (m) from ``[..., 2]`` points to the nearest obstacle surface (< 0 inside)."""
+        points = np.asarray(points, dtype=np.float64)
+        best = np.full(points.shape[:-1], math.inf)
+        if len(self.boxes):
+            best = np.minimum(best, box_distance(points, self.boxes).min(-1))
+        if len(self.cylinders):
+            best = np.minimum(best, cylinder_distance(points, self.cylinders).min(-1))
+        return best
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One episode's world: arena, start pose ``(x, y, yaw)`` and goal ``(x, y)``, world frame."""
+
+    arena: Arena
+    start: tuple[float, float, float]
+    goal: tuple[float, float]
+
+
+class ScenarioSource(Protocol):
+    """Anything that draws a scenario per episode. ``static`` sources keep the same arena."""
+
+    static: bool
+
+    def sample(self, rng: np.random.Generator) -> Scenario: ...
+
+
+@dataclass(frozen=True)
+class ScenarioConfig:
+    """How scenarios are drawn. ``map_file=None`` selects the procedural arena.
+
+    Lengths in metres. Clearances are distances from the robot centre to obstacle surfaces.
+    """
+
+    map_file: str | None = None
+    arena_size: float = 10.0
+    wall_thickness: float = 0.15
+    num_u_traps: int = 2
+    u_trap_width: float = 1.6
+    u_trap_depth: float = 1.2
+    num_l_walls: int = 2
+    l_wall_length: float = 1.5
+    obstacle_thickness: float = 0.15
+    num_boxes: int = 4
+    box_size: tuple[float, float] = (0.3, 1.0)
+    num_cylinders: int = 3
+    cylinder_radius: tuple[float, float] = (0.15, 0.4)
+    obstacle_gap: float = 0.8
+    start_clearance: float = 0.6
+    goal_clearance: float = 0.6
+    min_start_goal_distance: float = 3.0
+    max_tries: int = 200
+
+    def __post_init__(self) -> None:
+        positive = ("arena_size", "wall_thickness", "u_trap_width", "u_trap_depth",
+                    "l_wall_length", "obstacle_thickness", "obstacle_gap", "max_tries")
+        for name in positive:
+            if not getattr(self, name) > 0:
+                raise ValueError(f"scenario.{name} must be > 0, got {getattr(self, name)}")
+        for name in ("num_u_traps", "num_l_walls", "num_boxes", "num_cylinders"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"scenario.{name} must be >= 0, got {getattr(self, name)}")
+        for name in ("start_clearance", "goal_clearance", "min_start_goal_distance"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"scenario.{name} must be >= 0 m, got {getattr(self, name)}")
+        for name in ("box_size", "cylinder_radius"):
+            lo, hi = getattr(self, name)
+            if not 0 < lo <= hi:
+                raise ValueError(f"scenario.{name} must be (low, high) with 0 < low <= high, "
+                                 f"got {getattr(self, name)}")
+        if self.u_trap_width <= 2 * self.obstacle_thickness:
+            raise ValueError("scenario.u_trap_width must exceed twice obstacle_thickness")
+        if self.min_start_goal_distance >= self.arena_size * math.sqrt(2):
+            raise ValueError(
+                f"scenario.min_start_goal_distance={self.min_start_goal_distance} m cannot fit "
+                f"in a {self.arena_size} m arena"
+            )
+
+
+# --------------------------------------------------------------------------- primitives
+
+def _box_row(cx: float, cy: float, sx: float, sy: float, yaw: float = 0.0) -> list[float]:
+    return [cx, cy, sx / 2, sy / 2, yaw]
+
+
+def _place(rows: list[list[float]], x: float, y: float, yaw: float) -> list[list[float]]:
+    """Rotate local box rows by ``yaw`` about the shape origin and translate them to (x, y)."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    return [[x + c * r[0] - s * r[1], y + s * r[0] + c * r[1], r[2], r[3], r[4] + yaw] for r in rows]
+
+
+def u_trap(width: float, depth: float, thickness: float) -> list[list[float]]:
+    """A U-shaped trap centred on its bounding box, opening towards local +x."""
+    return [
+        _box_row(-depth / 2 + thickness / 2, 0.0, thickness, width),
+        _box_row(0.0, width / 2 - thickness / 2, depth, thickness),
+        _box_row(0.0, -width / 2 + thickness / 2, depth, thickness),
+    ]
+
+
+def l_wall(length: float, thickness: float) -> list[list[float]]:
+    """An L-shaped wall centred on its bounding box, corner at local (-L/2, -L/2)."""
+    half = length / 2
+    return [
+        _box_row(0.0, -half + thickness / 2, length, thickness),
+        _box_row(-half + thickness / 2, 0.0, thickness, length),
+    ]
+
+
+def boundary_walls(xmin: float, ymin: float, xmax: float, ymax: float, t: float) -> list[list[float]]:
+    """Four walls whose inner faces are exactly the given rectangle."""
+    w, h = xmax - xmin, ymax - ymin
+    cx, cy = (xmin + xmax) / 2, (ymin + ymax) / 2
+    return [
+        _box_row(xmin - t / 2, cy, t, h + 2 * t),
+        _box_row(xmax + t / 2, cy, t, h + 2 * t),
+        _box_row(cx, ymin - t / 2, w, t),
+        _box_row(cx, ymax + t / 2, w, t),
+    ]
+
+
+def _arena(boxes: list[list[float]], cylinders: list[list[float]], bounds, name: str) -> Arena:
+    return Arena(
+        boxes=np.asarray(boxes, dtype=np.float64).reshape(-1, 5),
+        cylinders=np.asarray(cylinders, dtype=np.float64).reshape(-1, 3),
+        bounds=tuple(float(b) for b in bounds),
+        name=name,
+    )
+
+
+def sample_start_goal(
+    arena: Arena,
+    rng: np.random.Generator,
+    start_clearance: float,
+    goal_clearance: float,
+    min_distance: float,
+    max_tries: int = 200,
+    batch: int = 64,
+) -> tuple[tuple[float, float, float], tuple[float, float]]:
+    """Draw a start pose and a goal in free space with the given clearances (m)."""
+    xmin, ymin, xmax, ymax = arena.bounds
+    for _ in range(max_tries):
+        pts = rng.uniform((xmin, ymin), (xmax, ymax), size=(2 * batch, 2))
+        clear = arena.clearance(pts)
+        starts = pts[:batch][clear[:batch] >= start_clearance]
+        goals = pts[batch:][clear[batch:] >= goal_clearance]
+        if not len(starts) or not len(goals):
+            continue
+        dist = np.linalg.norm(starts[:, None] - goals[None], axis=-1)
+        ok = np.argwhere(dist >= min_distance)
+        if len(ok):
+            i, j = ok[0]
+            yaw = float(rng.uniform(-math.pi, math.pi))
+            return (float(starts[i, 0]), float(starts[i, 1]), yaw), (float(goals[j, 0]),
+                                                                     float(goals[j, 1]))
+    raise ScenarioError(
+        f"no start/goal pair in arena '{arena.name}' with start clearance {start_clearance} m, "
+        f"goal clearance {goal_clearance} m and distance >= {min_distance} m after "
+        f"{max_tries * batch} draws; lower the clearances or the distance, or free the map"
+    )
+
+
+# --------------------------------------------------------------------------- sources
+
+@dataclass
+class ProceduralArena:
+    """The paper's training arena: a walled square with U-traps, L-walls, boxes and cylinders.
+
+    Every obstacle is re-sampled per episode. Obstacles are kept apart by ``obstacle_gap``
+    between their bounding circles (and from the walls), which keeps the free space connected
+    for a robot narrower than the gap, so every sampled goal is reachable.
+    """
+
+    config: ScenarioConfig = field(default_factory=ScenarioConfig)
+    static: bool = False
+
+    def sample(self, rng: np.random.Generator) -> Scenario:
+        cfg = self.config
+        half = cfg.arena_size / 2
+        shapes: list[tuple[list[list[float]], float]] = []  # (local rows, bounding radius)
+        u = u_trap(cfg.u_trap_width, cfg.u_trap_depth, cfg.obstacle_thickness)
+        shapes += [(u, math.hypot(cfg.u_trap_width, cfg.u_trap_depth) / 2)] * cfg.num_u_traps
+        lw = l_wall(cfg.l_wall_length, cfg.obstacle_thickness)
+        shapes += [(lw, cfg.l_wall_length / math.sqrt(2))] * cfg.num_l_walls
+        for _ in range(cfg.num_boxes):
+            sx, sy = rng.uniform(*cfg.box_size, size=2)
+            shapes.append(([_box_row(0.0, 0.0, sx, sy)], math.hypot(sx, sy) / 2))
+        cyl_radii = rng.uniform(*cfg.cylinder_radius, size=cfg.num_cylinders)
+        shapes += [(None, float(r)) for r in cyl_radii]
+
+        for _ in range(cfg.max_tries):
+            centres = self._layout(shapes, rng)
+            if centres is not None:
+                break
+        else:
+            raise ScenarioError(
+                f"could not place {len(shapes)} obstacles with gap {cfg.obstacle_gap} m in a "
+                f"{cfg.arena_size} m arena after {cfg.max_tries} layouts; use fewer obstacles "
+                "or a smaller gap"
+            )
+        boxes = boundary_walls(-half, -half, half, half, cfg.wall_thickness)
+        cylinders: list[list[float]] = []
+        for (rows, radius), (x, y) in zip(shapes, centres, strict=True):
+            if rows is None:
+                cylinders.append([x, y, radius])
+            else:
+                boxes += _place(rows, x, y, float(rng.uniform(-math.pi, math.pi)))
+        arena = _arena(boxes, cylinders, (-half, -half, half, half), "procedural")
+        start, goal = sample_start_goal(arena, rng, cfg.start_clearance, cfg.goal_clearance,
+                                        cfg.min_start_goal_distance, cfg.max_tries)
+        return Scenario(arena, start, goal)
+
+    def _layout(self, shapes, rng: np.random.Generator) -> list[tuple[float, float]] | None:
+        """Sequentially place bounding circles apart by the gap; None on a dead end."""
+        cfg = self.config
+        half = cfg.arena_size / 2
+        placed = np.zeros((0, 3))  # x, y, radius
+        for _, radius in shapes:
+            margin = radius + cfg.obstacle_gap
+            if margin >= half:
+                raise ScenarioError(f"an obstacle of radius {radius:.2f} m with gap "
+                                    f"{cfg.obstacle_gap} m does not fit in the arena")
+            candidates = rng.uniform(-half + margin, half - margin, size=(64, 2))
+            dist = np.hypot(candidates[:, None, 0] - placed[:, 0],
+                            candidates[:, None, 1] - placed[:, 1])
+            ok = np.flatnonzero((dist >= placed[:, 2] + radius + cfg.obstacle_gap).all(-1))
+            if not len(ok):
+                return None
+            placed = np.vstack((placed, [*candidates[ok[0]], radius]))
+        return [(float(x), float(y)) for x, y, _ in placed]
+
+
+@dataclass(frozen=True)
+class FixedMap:
+    """A map loaded from a file: its arena and an optional fixed start pose and goal."""
+
+    arena: Arena
+    start: tuple[float, float, float] | None = None
+    goal: tuple[float, float] | None = None
+
+
+@dataclass
+class FixedMapSource:
+    """Scenarios on one fixed arena; start and goal are fixed if given, else sampled."""
+
+    fixed_map: FixedMap
+    config: ScenarioConfig = field(default_factory=ScenarioConfig)
+    static: bool = True
+
+    def __post_init__(self) -> None:
+        fm, cfg = self.fixed_map, self.config
+        for label, point, need in (("start", fm.start, cfg.start_clearance),
+                                   ("goal", fm.goal, cfg.goal_clearance)):
+            if point is not None:
+                clear = float(fm.arena.clearance(point[:2]))
+                if clear < need:
+                    raise MapError(f"map '{fm.arena.name}': the {label} {tuple(point)} is "
+                                   f"{clear:.2f} m from an obstacle, needs >= {need} m")
+
+    def sample(self, rng: np.random.Generator) -> Scenario:
+        fm, cfg = self.fixed_map, self.config
+        start, goal = fm.start, fm.goal
+        if start is None or goal is None:
+            s, g = sample_start_goal(fm.arena, rng, cfg.start_clearance, cfg.goal_clearance,
+                                     cfg.min_start_goal_distance, cfg.max_tries)
+            start = s if start is None else start
+            goal = g if goal is None else goal
+        return Scenario(fm.arena, tuple(start), tuple(goal))
+
+
+def make_scenario_source(config: ScenarioConfig) -> ProceduralArena | FixedMapSource:
+    """The source a config asks for: the procedural arena, or the map in ``config.map_file``."""
+    if config.map_file is None:
+        return ProceduralArena(config)
+    return FixedMapSource(load_map(config.map_file), config)
+
+
+# --------------------------------------------------------------------------- map files
+
+def _require(doc: dict, key: str, path: Path, kind: str):
+    if key not in doc:
+        raise MapError(f"{path}: {kind} is missing the key '{key}'")
+    return doc[key]
+
+
+def _vector(value, n: int, what: str, path: Path) -> list[float]:
+    try:
+        out = [float(v) for v in value]
+    except (TypeError, ValueError):
+        raise MapError(f"{path}: {what} must be a list of {n} numbers, got {value!r}") from None
+    if len(out) != n or not all(math.isfinite(v) for v in out):
+        raise MapError(f"{path}: {what} must be a list of {n} finite numbers, got {value!r}")
+    return out
+
+
+def load_map(path: str | Path) -> FixedMap:
+    """Load a primitives YAML or a ROS ``map_server`` YAML (the one with an ``image`` key)."""
+    path = Path(path)
+    if not path.is_file():
+        raise MapError(f"map file not found: {path}")
+    try:
+        doc = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as err:
+        raise MapError(f"{path}: not valid YAML ({err})") from None
+    if not isinstance(doc, dict):
+        raise MapError(f"{path}: expected a YAML mapping at the top level")
+    fm = _load_occupancy_map(doc, path) if "image" in doc else _load_primitive_map(doc, path)
+    for label, n in (("start", 3), ("goal", 2)):
+        if doc.get(label) is not None:
+            value = _vector(doc[label], n, label, path)
+            fm = FixedMap(fm.arena, **{**fm.__dict__, label: tuple(value)})
+    return fm
+
+
+def _load_primitive_map(doc: dict, path: Path) -> FixedMap:
+    obstacles = _require(doc, "obstacles", path, "a primitives map")
+    if not isinstance(obstacles, list):
+        raise MapError(f"{path}: 'obstacles' must be a list")
+    boxes: list[list[float]] = []
+    cylinders: list[list[float]] = []
+    for i, ob in enumerate(obstacles):
+        where = f"obstacles[{i}]"
+        if not isinstance(ob, dict):
+            raise MapError(f"{path}: {where} must be a mapping")
+        kind = _require(ob, "type", path, where)
+        cx, cy = _vector(_require(ob, "center", path, where), 2, f"{where}.center", path)
+        if kind == "box":
+            sx, sy = _vector(_require(ob, "size", path, where), 2, f"{where}.size", path)
+            if sx <= 0 or sy <= 0:
+                raise MapError(f"{path}: {where}.size must be positive, got {[sx, sy]}")
+            boxes.append(_box_row(cx, cy, sx, sy, float(ob.get("yaw", 0.0))))
+        elif kind == "cylinder":
+            r = float(_require(ob, "radius", path, where))
+            if r <= 0:
+                raise MapError(f"{path}: {where}.radius must be positive, got {r}")
+            cylinders.append([cx, cy, r])
+        else:
+            raise MapError(f"{path}: {where}.type must be 'box' or 'cylinder', got {kind!r}")
+    size = doc.get("size")
+    if size is not None:
+        sx, sy = _vector(size, 2, "size", path)
+        bounds = (-sx / 2, -sy / 2, sx / 2, sy / 2)
+    elif "bounds" in doc:
+        bounds = tuple(_vector(doc["bounds"], 4, "bounds", path))
+    else:
+        raise MapError(f"{path}: a primitives map needs 'size: [w, h]' or "
+                       "'bounds: [xmin, ymin, xmax, ymax]'")
+    if bounds[2] <= bounds[0] or bounds[3] <= bounds[1]:
+        raise MapError(f"{path}: empty bounds {bounds}")
+    if doc.get("walls", True):
+        boxes += boundary_walls(*bounds, float(doc.get("wall_thickness", 0.15)))
+    return FixedMap(_arena(boxes, cylinders, bounds, str(doc.get("name", path.stem))))
+
+
+def occupancy_to_boxes(occupied: np.ndarray) -> list[tuple[int, int, int, int]]:
+    """Cover a boolean grid with axis-aligned rectangles ``(row0, col0, rows, cols)``.
+
+    Runs of occupied cells along each row are merged with identical runs in the rows below.
+    """
+    rects: list[tuple[int, int, int, int]] = []
+    open_runs: dict[tuple[int, int], int] = {}  # (col0, col1) -> first row
+    for r in range(occupied.shape[0] + 1):
+        runs: set[tuple[int, int]] = set()
+        if r < occupied.shape[0]:
+            row = np.concatenate(([False], occupied[r], [False])).astype(np.int8)
+            edges = np.flatnonzero(np.diff(row))
+            runs = {(int(a), int(b)) for a, b in zip(edges[::2], edges[1::2], strict=True)}
+        for run in list(open_runs):
+            if run not in runs:
+                r0 = open_runs.pop(run)
+                rects.append((r0, run[0], r - r0, run[1] - run[0]))
+        for run in runs:
+            open_runs.setdefault(run, r)
+    return rects
+
+
+def _load_occupancy_map(doc: dict, path: Path) -> FixedMap:
+    from PIL import Image
+
+    image_path = path.parent / str(doc["image"])
+    if not image_path.is_file():
+        raise MapError(f"{path}: image not found: {image_path}")
+    resolution = float(_require(doc, "resolution", path, "a map_server map"))
+    if not resolution > 0:
+        raise MapError(f"{path}: resolution must be > 0 m/cell, got {resolution}")
+    ox, oy, oyaw = _vector(_require(doc, "origin", path, "a map_server map"), 3, "origin", path)
+    occ_t = float(doc.get("occupied_thresh", 0.65))
+    free_t = float(doc.get("free_thresh", 0.196))
+    if not 0 <= free_t <= occ_t <= 1:
+        raise MapError(f"{path}: need 0 <= free_thresh <= occupied_thresh <= 1, "
+                       f"got {free_t}, {occ_t}")
+    try:
+        pixels = np.asarray(Image.open(image_path).convert("L"), dtype=np.float64) / 255.0
+    except OSError as err:
+        raise MapError(f"{path}: cannot read image {image_path} ({err})") from None
+    p_occ = pixels if int(doc.get("negate", 0)) else 1.0 - pixels
+    # Unknown cells (between the thresholds) are obstacles: the robot must not plan through them.
+    blocked = p_occ > free_t
+    if not (~blocked).any():
+        raise MapError(f"{path}: the map has no free cell")
+    height, width = blocked.shape
+    local = [  # map frame: x along image columns, y up; image row 0 is the top (largest y)
+        _box_row((c0 + nc / 2) * resolution, (height - r0 - nr / 2) * resolution,
+                 nc * resolution, nr * resolution)
+        for r0, c0, nr, nc in occupancy_to_boxes(blocked)
+    ]
+    # Beyond the image is unknown: close the map with walls along its border.
+    local += boundary_walls(0.0, 0.0, width * resolution, height * resolution, resolution)
+    boxes = _place(local, ox, oy, oyaw)
+    c, s = math.cos(oyaw), math.sin(oyaw)
+    corners = np.array([[0, 0], [width, 0], [0, height], [width, height]]) * resolution
+    xs = ox + c * corners[:, 0] - s * corners[:, 1]
+    ys = oy + s * corners[:, 0] + c * corners[:, 1]
+    bounds = (xs.min(), ys.min(), xs.max(), ys.max())
+    return FixedMap(_arena(boxes, [], bounds, str(doc.get("name", path.stem))))

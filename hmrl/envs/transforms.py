@@ -1,0 +1,93 @@
+"""Environment transforms: the paper's 24-dim observation and the local-optimum detector."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import torch
+from tensordict import NestedKey, TensorDictBase
+from torchrl.data import Categorical, Composite
+from torchrl.envs import CatTensors, Transform
+
+__all__ = ["OBSERVATION_KEYS", "LocalOptimumDetector", "nav_observation"]
+
+#: The parts of the paper's state, in its order: 20 sectors, goal (distance, bearing), last (v, w).
+OBSERVATION_KEYS: tuple[NestedKey, ...] = (
+    ("nav", "sectors"),
+    ("nav", "goal_polar"),
+    ("nav", "last_action"),
+)
+
+
+def nav_observation(
+    in_keys: Sequence[NestedKey] = OBSERVATION_KEYS, out_key: NestedKey = "observation"
+) -> CatTensors:
+    """Concatenate the state parts into the policy input (24-dim with the default env).
+
+    The parts are kept (``del_keys=False``) and their order is the paper's (``sort=False``).
+    Put goal-substituting transforms (LTP) *before* this one.
+    """
+    return CatTensors(in_keys=list(in_keys), out_key=out_key, del_keys=False, sort=False)
+
+
+class LocalOptimumDetector(Transform):
+    """The paper's local-optimum rule: flags ``stuck`` when the robot has moved less than
+    ``min_displacement`` (m) between the pose ``window`` steps ago and now.
+
+    Reads the world-frame position ``pose_key[..., :2]`` and writes a bool ``[*batch, 1]``
+    under ``out_key``. The first ``window`` steps of an episode are never stuck. Applied at
+    reset too (partial resets clear only the robots that reset).
+    """
+
+    def __init__(self, window: int = 50, min_displacement: float = 0.2,
+                 pose_key: NestedKey = "pose", out_key: NestedKey = ("info", "stuck")) -> None:
+        if window < 1 or min_displacement <= 0:
+            raise ValueError("LocalOptimumDetector needs window >= 1 and min_displacement > 0 m")
+        super().__init__(in_keys=[pose_key], out_keys=[out_key])
+        self.window = window
+        self.min_displacement = min_displacement
+        self._history: torch.Tensor | None = None  # [*batch, window + 1, 2], ring buffer
+        self._count: torch.Tensor | None = None  # steps since reset, [*batch]
+
+    def _reset(self, tensordict: TensorDictBase, tensordict_reset: TensorDictBase
+               ) -> TensorDictBase:
+        xy = tensordict_reset.get(self.in_keys[0])[..., :2]
+        batch = xy.shape[:-1]
+        if self._history is None or self._history.shape[:-2] != batch:
+            self._history = xy.unsqueeze(-2).expand(*batch, self.window + 1, 2).clone()
+            self._count = torch.zeros(batch, dtype=torch.int64, device=xy.device)
+        mask = tensordict.get("_reset", None) if tensordict is not None else None
+        mask = torch.ones(batch, dtype=torch.bool) if mask is None else mask.reshape(batch)
+        self._history[mask] = xy[mask].unsqueeze(-2)
+        self._count[mask] = 0
+        tensordict_reset.set(self.out_keys[0], self._stuck().unsqueeze(-1))
+        return tensordict_reset
+
+    def _step(self, tensordict: TensorDictBase, next_tensordict: TensorDictBase
+              ) -> TensorDictBase:
+        if self._history is None:
+            raise RuntimeError("LocalOptimumDetector: reset the environment before stepping")
+        xy = next_tensordict.get(self.in_keys[0])[..., :2]
+        self._count += 1
+        slot = self._count % (self.window + 1)
+        self._history.scatter_(-2, slot[..., None, None].expand(*slot.shape, 1, 2),
+                               xy.unsqueeze(-2).to(self._history.dtype))
+        next_tensordict.set(self.out_keys[0], self._stuck().unsqueeze(-1))
+        return next_tensordict
+
+    def _stuck(self) -> torch.Tensor:
+        now = torch.gather(self._history, -2, (self._count % (self.window + 1))[..., None, None]
+                           .expand(*self._count.shape, 1, 2)).squeeze(-2)
+        then = torch.gather(self._history, -2, ((self._count + 1) % (self.window + 1))
+                            [..., None, None].expand(*self._count.shape, 1, 2)).squeeze(-2)
+        moved = torch.linalg.vector_norm(now - then, dim=-1)
+        return (self._count >= self.window) & (moved < self.min_displacement)
+
+    def transform_observation_spec(self, observation_spec: Composite) -> Composite:
+        shape = (*observation_spec.shape, 1)
+        observation_spec.set(self.out_keys[0], Categorical(2, shape=shape, dtype=torch.bool,
+                                                           device=observation_spec.device))
+        return observation_spec
+
+    def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
+        raise RuntimeError("LocalOptimumDetector is stateful and works only inside an env")
