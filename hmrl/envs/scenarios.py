@@ -14,6 +14,7 @@ Map files (see ``docs/maps.md``):
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -372,7 +373,7 @@ def load_map(path: str | Path) -> FixedMap:
     for label, n in (("start", 3), ("goal", 2)):
         if doc.get(label) is not None:
             value = _vector(doc[label], n, label, path)
-            fm = FixedMap(fm.arena, **{**fm.__dict__, label: tuple(value)})
+            fm = dataclasses.replace(fm, **{label: tuple(value)})
     return fm
 
 

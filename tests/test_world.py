@@ -1,0 +1,64 @@
+import math
+
+import numpy as np
+import pytest
+
+from hmrl.envs import ProceduralArena
+from hmrl.envs.world import MAX_RAYS_PER_CALL, ArenaWorld
+
+from .conftest import make_arena
+
+
+@pytest.fixture(scope="module")
+def world():
+    w = ArenaWorld(2, max_range=10.0)
+    w.set_arena(0, make_arena(boxes=[(3.0, 0.0, 0.5, 20.0, 0.0)]))  # face at x = 2.5
+    w.set_arena(1, make_arena(cylinders=[(0.0, 0.0, 4.0)]))
+    yield w
+    w.close()
+
+
+def test_arenas_do_not_see_each_other(world):
+    # rays of arena 0 pointing away from its wall hit nothing, although arena 1 has obstacles
+    ranges = world.cast(np.array([0]), np.array([[0.0, 0.0]]), np.array([[math.pi]]))
+    assert ranges[0, 0] == pytest.approx(10.0)
+    ranges = world.cast(np.array([1]), np.array([[6.0, 0.0]]), np.array([[math.pi]]))
+    # the 32-gon circumscribes the circle: a ray through a vertex stops r (1/cos(pi/32) - 1)
+    # = 19 mm short of a 4 m cylinder, and never passes through it
+    assert 2.0 - 0.02 < ranges[0, 0] <= 2.0
+
+
+@pytest.mark.parametrize("count", [MAX_RAYS_PER_CALL - 1, MAX_RAYS_PER_CALL,
+                                   MAX_RAYS_PER_CALL + 1, 2 * MAX_RAYS_PER_CALL + 5])
+def test_ray_batches_past_pybullet_limit_keep_every_ray(world, count):
+    # all rays from the origin of arena 0 towards the wall at angles in (-60, 60) degrees
+    angles = np.linspace(-math.pi / 3, math.pi / 3, count)
+    ranges = world.cast(np.zeros(1, dtype=int), np.zeros((1, 2)), angles[None])
+    np.testing.assert_allclose(ranges[0], np.minimum(2.5 / np.cos(angles), 10.0), atol=1e-4)
+
+
+def test_mesh_ranges_match_exact_clearance():
+    rng = np.random.default_rng(3)
+    scenarios = [ProceduralArena().sample(rng) for _ in range(8)]
+    w = ArenaWorld(8, max_range=10.0)
+    for i, sc in enumerate(scenarios):
+        w.set_arena(i, sc.arena)
+    starts = np.array([sc.start[:2] for sc in scenarios])
+    angles = np.tile(np.linspace(-math.pi, math.pi, 2000, endpoint=False), (8, 1))
+    nearest = w.cast(np.arange(8), starts, angles).min(-1)
+    exact = np.array([sc.arena.clearance(sc.start[:2]) for sc in scenarios])
+    # rays are 0.18 deg apart, cylinders are 32-gons: a few mm at most
+    np.testing.assert_allclose(nearest, exact, atol=5e-3)
+    w.close()
+
+
+def test_rebuilding_after_budget_keeps_geometry():
+    w = ArenaWorld(2, max_range=10.0)
+    w.shape_budget = 3
+    wall = make_arena(boxes=[(3.0, 0.0, 0.5, 20.0, 0.0)])
+    for _ in range(5):  # crosses the budget: the client is reset and both arenas rebuilt
+        w.set_arena(0, wall)
+        w.set_arena(1, make_arena())
+    r = w.cast(np.array([0, 1]), np.zeros((2, 2)), np.zeros((2, 1)))
+    np.testing.assert_allclose(r[:, 0], [2.5, 10.0], atol=1e-4)
+    w.close()
