@@ -1,3 +1,4 @@
+import numpy as np
 from PIL import Image
 
 from hmrl.demo import main
@@ -10,7 +11,8 @@ def test_demo_writes_png_and_summary(tmp_path, capsys):
     assert "GapFollowerPolicy over" in out[1]
     image = Image.open(tmp_path / "episode.png")
     assert image.size[0] > 300 and image.size[1] > 300
-    # the picture is not blank: obstacles (dark), path (blue) and goal (red) pixels exist
-    pixels = image.convert("RGB").getdata()
-    colours = set(pixels)
-    assert len(colours) > 50
+    # obstacles (grey 0.25), path (tab:blue) and goal (tab:red) are drawn
+    rgb = np.asarray(image.convert("RGB")).reshape(-1, 3).astype(int)
+    for colour, min_pixels in (((64, 64, 64), 2000), ((31, 119, 180), 50), ((214, 39, 40), 20)):
+        close = (np.abs(rgb - colour).sum(-1) < 12).sum()
+        assert close >= min_pixels, (colour, close)

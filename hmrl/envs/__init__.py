@@ -1,6 +1,13 @@
 """The lidar navigation world: env, scenarios, transforms."""
 
-from hmrl.envs.config import EnvConfig, LidarConfig, NoiseConfig, RobotConfig, TerminationConfig
+from hmrl.envs.config import (
+    EnvConfig,
+    LidarConfig,
+    LocalOptimumConfig,
+    NoiseConfig,
+    RobotConfig,
+    TerminationConfig,
+)
 from hmrl.envs.lidar_nav import LidarNavEnv
 from hmrl.envs.scenarios import (
     Arena,
@@ -24,6 +31,7 @@ __all__ = [
     "FixedMapSource",
     "LidarConfig",
     "LidarNavEnv",
+    "LocalOptimumConfig",
     "LocalOptimumDetector",
     "MapError",
     "NoiseConfig",
@@ -41,10 +49,15 @@ __all__ = [
 
 
 def make_env(num_robots: int = 1, config: EnvConfig | None = None, seed: int | None = None,
-             stuck_window: int = 50, stuck_displacement: float = 0.2):
-    """The standard stack: ``LidarNavEnv`` + 24-dim ``"observation"`` + local-optimum flag."""
+             scenario_source=None):
+    """The standard stack: ``LidarNavEnv`` + 24-dim ``"observation"`` + ``("info","stuck")``.
+
+    Transforms that rewrite the goal (LTP) go between the base env and ``nav_observation``.
+    """
     from torchrl.envs import Compose, TransformedEnv
 
-    base = LidarNavEnv(num_robots, config, seed=seed)
+    config = config or EnvConfig()
+    base = LidarNavEnv(num_robots, config, scenario_source=scenario_source, seed=seed)
+    lo = config.local_optimum
     return TransformedEnv(base, Compose(nav_observation(),
-                                        LocalOptimumDetector(stuck_window, stuck_displacement)))
+                                        LocalOptimumDetector(lo.window, lo.min_displacement)))

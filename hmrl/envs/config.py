@@ -8,7 +8,14 @@ from dataclasses import dataclass, field
 from hmrl.envs.scenarios import ScenarioConfig
 from hmrl.reward import RewardConfig
 
-__all__ = ["EnvConfig", "LidarConfig", "NoiseConfig", "RobotConfig", "TerminationConfig"]
+__all__ = [
+    "EnvConfig",
+    "LidarConfig",
+    "LocalOptimumConfig",
+    "NoiseConfig",
+    "RobotConfig",
+    "TerminationConfig",
+]
 
 
 def _check_positive(section: str, obj, names: tuple[str, ...]) -> None:
@@ -98,6 +105,18 @@ class TerminationConfig:
 
 
 @dataclass(frozen=True)
+class LocalOptimumConfig:
+    """The paper's local-optimum rule: displacement under ``min_displacement`` m over
+    ``window`` consecutive steps."""
+
+    window: int = 50
+    min_displacement: float = 0.2
+
+    def __post_init__(self) -> None:
+        _check_positive("local_optimum", self, ("window", "min_displacement"))
+
+
+@dataclass(frozen=True)
 class EnvConfig:
     """Everything :class:`~hmrl.envs.LidarNavEnv` needs besides the number of robots.
 
@@ -111,6 +130,7 @@ class EnvConfig:
     termination: TerminationConfig = field(default_factory=TerminationConfig)
     reward: RewardConfig = field(default_factory=RewardConfig)
     scenario: ScenarioConfig = field(default_factory=ScenarioConfig)
+    local_optimum: LocalOptimumConfig = field(default_factory=LocalOptimumConfig)
     out_of_bounds_action: str = "error"
 
     def __post_init__(self) -> None:
