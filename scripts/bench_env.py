@@ -1,13 +1,16 @@
 """Benchmark: robot-steps per second of LidarNavEnv against bare ray casting.
 
-For each N it measures, in one process:
+For each N, in one process, interleaved in short rounds (so that a noisy machine affects all
+three alike), it measures:
 
 * ``cast``: scans/s of ``rayTestBatch`` alone on the env's own geometry and poses (the limit);
 * ``env``: robot-steps/s of ``LidarNavEnv`` driven like a collector drives it
   (``step_and_maybe_reset`` with uniform random actions, partial resets included);
 * ``env+obs``: the same through the standard transforms (24-dim observation, stuck flag).
 
-Run: ``python scripts/bench_env.py [--robots 1 16 64] [--seconds 3] [--seed 0]``.
+It prints the medians over rounds and the median per-round ratio to ``cast``.
+
+Run: ``python scripts/bench_env.py [--robots 1 16 64] [--rounds 7] [--seconds 0.5] [--seed 0]``.
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ from __future__ import annotations
 import argparse
 import os
 import platform
+import statistics
 import time
 
 import numpy as np
@@ -44,19 +48,24 @@ def bare_cast_rate(env, seconds: float) -> float:
     return calls * n / (time.perf_counter() - t0)
 
 
-def env_step_rate(env, seconds: float, seed: int) -> tuple[float, int]:
-    """Robot-steps/s and episodes ended, collector-style with random actions."""
-    gen = torch.Generator().manual_seed(seed)
-    shape = env.action_spec.shape
-    td = env.reset()
-    steps = episodes = 0
-    t0 = time.perf_counter()
-    while time.perf_counter() - t0 < seconds:
-        td["action"] = torch.rand(shape, generator=gen) * 2 - 1
-        out, td = env.step_and_maybe_reset(td)
-        episodes += int(out["next", "done"].sum())
-        steps += 1
-    return steps * env.batch_size.numel() / (time.perf_counter() - t0), episodes
+class Stepper:
+    """Drives an env collector-style with random actions; keeps its state across rounds."""
+
+    def __init__(self, env, seed: int) -> None:
+        self.env = env
+        self.gen = torch.Generator().manual_seed(seed)
+        self.td = env.reset()
+        self.episodes = 0
+
+    def rate(self, seconds: float) -> float:
+        shape, n = self.env.action_spec.shape, self.env.batch_size.numel()
+        steps, t0 = 0, time.perf_counter()
+        while time.perf_counter() - t0 < seconds:
+            self.td["action"] = torch.rand(shape, generator=self.gen) * 2 - 1
+            out, self.td = self.env.step_and_maybe_reset(self.td)
+            self.episodes += int(out["next", "done"].sum())
+            steps += 1
+        return steps * n / (time.perf_counter() - t0)
 
 
 def main() -> None:
@@ -64,29 +73,33 @@ def main() -> None:
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--robots", type=int, nargs="+", default=[1, 16, 64])
-    parser.add_argument("--seconds", type=float, default=3.0)
+    parser.add_argument("--rounds", type=int, default=7)
+    parser.add_argument("--seconds", type=float, default=0.5, help="per measurement and round")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--beams", type=int, default=180)
     args = parser.parse_args()
     config = EnvConfig(lidar=LidarConfig(num_beams=args.beams))
 
-    print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
-          f"torch threads {torch.get_num_threads()}, beams {config.lidar.num_beams}, "
-          f"seed {args.seed}")
-    header = f"{'N':>4} {'cast scans/s':>13} {'env steps/s':>12} {'ratio':>6} " \
-             f"{'env+obs steps/s':>16} {'ratio':>6} {'episodes':>9}"
-    print(header)
+    print(f"machine: {platform.machine()}, {os.cpu_count()} cores, torch threads "
+          f"{torch.get_num_threads()}, pybullet threads {config.lidar.num_threads or 'all'}, "
+          f"beams {config.lidar.num_beams}, seed {args.seed}, {args.rounds} rounds x "
+          f"{args.seconds} s (medians)")
+    print(f"{'N':>4} {'cast scans/s':>13} {'env steps/s':>12} {'ratio':>6} "
+          f"{'env+obs steps/s':>16} {'ratio':>6} {'episodes':>9}")
     for n in args.robots:
-        base = LidarNavEnv(n, config, seed=args.seed)
-        base.reset()
-        cast = bare_cast_rate(base, args.seconds)
-        rate, episodes = env_step_rate(base, args.seconds, args.seed)
-        full = make_env(n, config, seed=args.seed)
-        rate_full, _ = env_step_rate(full, args.seconds, args.seed)
-        print(f"{n:>4} {cast:>13.0f} {rate:>12.0f} {rate / cast:>6.2f} {rate_full:>16.0f} "
-              f"{rate_full / cast:>6.2f} {episodes:>9}")
-        base.close()
-        full.close()
+        base = Stepper(LidarNavEnv(n, config, seed=args.seed), args.seed)
+        full = Stepper(make_env(n, config, seed=args.seed), args.seed)
+        rows = []
+        for _ in range(args.rounds):
+            cast = bare_cast_rate(base.env, args.seconds)
+            rows.append((cast, base.rate(args.seconds), full.rate(args.seconds)))
+        cast, env, env_obs = (statistics.median(col) for col in zip(*rows, strict=True))
+        ratio = statistics.median(r[1] / r[0] for r in rows)
+        ratio_obs = statistics.median(r[2] / r[0] for r in rows)
+        print(f"{n:>4} {cast:>13.0f} {env:>12.0f} {ratio:>6.2f} {env_obs:>16.0f} "
+              f"{ratio_obs:>6.2f} {base.episodes:>9}")
+        base.env.close()
+        full.env.close()
 
 
 if __name__ == "__main__":

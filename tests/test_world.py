@@ -62,3 +62,30 @@ def test_rebuilding_after_budget_keeps_geometry():
     r = w.cast(np.array([0, 1]), np.zeros((2, 2)), np.zeros((2, 1)))
     np.testing.assert_allclose(r[:, 0], [2.5, 10.0], atol=1e-4)
     w.close()
+
+
+def test_rebuilding_arenas_leaks_no_python_objects():
+    import gc
+
+    rng = np.random.default_rng(0)
+    arenas = [ProceduralArena().sample(rng).arena for _ in range(60)]
+    w = ArenaWorld(4, max_range=10.0)
+    for i, a in enumerate(arenas[:10]):  # warm-up: one list set per mesh size
+        w.set_arena(i % 4, a)
+    gc.collect()
+    before = len(gc.get_objects())
+    for i, a in enumerate(arenas[10:]):
+        w.set_arena(i % 4, a)
+    gc.collect()
+    # without the reusable lists pybullet would keep ~340 lists per mesh: 17,000 here
+    assert len(gc.get_objects()) - before < 200
+    # refilling the shared lists does not alter meshes built earlier
+    r = w.cast(np.arange(4), np.array([a.bounds[:2] for a in arenas[-4:]]) * 0,
+               np.zeros((4, 1)))
+    w2 = ArenaWorld(4, max_range=10.0)
+    for i, a in enumerate(arenas[-4:]):
+        w2.set_arena((len(arenas) - 4 + i - 10) % 4, a)
+    r2 = w2.cast(np.arange(4), np.zeros((4, 2)), np.zeros((4, 1)))
+    np.testing.assert_allclose(r, r2, atol=1e-6)
+    w.close()
+    w2.close()

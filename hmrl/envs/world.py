@@ -70,6 +70,33 @@ def arena_mesh(
     return np.concatenate(vertices), np.concatenate(indices)
 
 
+class _MeshLists:
+    """Reusable Python lists for ``createCollisionShape(GEOM_MESH, ...)``.
+
+    pybullet 3.2.x keeps a reference to the vertex and index lists it is given (and to every
+    inner vertex list) and never releases them: passing fresh lists per episode leaks ~45 kB
+    per arena and slows the garbage collector down as the leaked lists pile up. Refilling the
+    same list objects in place (one set per mesh size) leaks nothing; pybullet copies the
+    values when it builds the mesh.
+    """
+
+    def __init__(self) -> None:
+        self._vertices: dict[int, list[list[float]]] = {}
+        self._indices: dict[int, list[int]] = {}
+
+    def fill(self, vertices: np.ndarray, indices: np.ndarray) -> tuple[list, list]:
+        vbuf = self._vertices.get(len(vertices))
+        if vbuf is None:
+            vbuf = self._vertices[len(vertices)] = [[0.0, 0.0, 0.0] for _ in vertices]
+        for dst, src in zip(vbuf, vertices.tolist(), strict=True):
+            dst[:] = src
+        ibuf = self._indices.get(len(indices))
+        if ibuf is None:
+            ibuf = self._indices[len(indices)] = [0] * len(indices)
+        ibuf[:] = indices.tolist()
+        return vbuf, ibuf
+
+
 class ArenaWorld:
     """N arenas in one pybullet DIRECT client, with one batched lidar cast for all robots.
 
@@ -91,6 +118,7 @@ class ArenaWorld:
         self.client = pybullet.connect(pybullet.DIRECT)
         self._bodies: list[int | None] = [None] * num_arenas
         self._shapes_created = 0
+        self._mesh_lists = _MeshLists()
         #: meshes built before the client is reset to free removed ones (pybullet keeps them)
         self.shape_budget = max(1024, 4 * num_arenas)
         self._extent = 0.0
@@ -153,8 +181,9 @@ class ArenaWorld:
                                        self.cylinder_segments)
         if not len(indices):
             return
+        vertex_list, index_list = self._mesh_lists.fill(vertices, indices)
         shape = pybullet.createCollisionShape(
-            pybullet.GEOM_MESH, vertices=vertices.tolist(), indices=indices.tolist(),
+            pybullet.GEOM_MESH, vertices=vertex_list, indices=index_list,
             flags=pybullet.GEOM_FORCE_CONCAVE_TRIMESH, physicsClientId=self.client,
         )
         ox, oy = self._offsets[index]
