@@ -10,7 +10,8 @@ three alike), it measures:
 
 It prints the medians over rounds and the median per-round ratio to ``cast``.
 
-Run: ``python scripts/bench_env.py [--robots 1 16 64] [--rounds 7] [--seconds 0.5] [--seed 0]``.
+Run: ``python scripts/bench_env.py [--robots 1 16 64] [--rounds 7] [--seconds 0.5] [--seed 0]
+[--breakdown]``.
 """
 
 from __future__ import annotations
@@ -68,6 +69,62 @@ class Stepper:
         return steps * n / (time.perf_counter() - t0)
 
 
+def breakdown(n: int, config, seed: int, seconds: float) -> str:
+    """Where a collector-style step of the base env spends its time (ms per step)."""
+    from collections import defaultdict
+
+    from hmrl.envs import LidarNavEnv
+    from hmrl.envs.scenarios import ProceduralArena
+    from hmrl.envs.world import ArenaWorld
+
+    totals: dict[str, float] = defaultdict(float)
+    patched = []
+
+    def timed(owner, name, label):
+        original = getattr(owner, name)
+
+        def wrapper(*a, **k):
+            t = time.perf_counter()
+            try:
+                return original(*a, **k)
+            finally:
+                totals[label] += time.perf_counter() - t
+
+        setattr(owner, name, wrapper)
+        patched.append((owner, name, original))
+
+    timed(ArenaWorld, "cast", "ray casting (steps + resets)")
+    timed(ProceduralArena, "sample", "scenario sampling")
+    timed(ArenaWorld, "set_arena", "mesh building")
+    timed(LidarNavEnv, "_step", "_step")
+    timed(LidarNavEnv, "_reset", "_reset")
+    try:
+        stepper = Stepper(LidarNavEnv(n, config, seed=seed), seed)
+        totals.clear()
+        t0, steps0 = time.perf_counter(), 0
+        shape = stepper.env.action_spec.shape
+        while time.perf_counter() - t0 < seconds:
+            stepper.td["action"] = torch.rand(shape, generator=stepper.gen) * 2 - 1
+            _, stepper.td = stepper.env.step_and_maybe_reset(stepper.td)
+            steps0 += 1
+        wall = time.perf_counter() - t0
+    finally:
+        for owner, name, original in patched:
+            setattr(owner, name, original)
+    cast = totals["ray casting (steps + resets)"]
+    parts = {
+        "ray casting": cast,
+        "scenario sampling": totals["scenario sampling"],
+        "mesh building": totals["mesh building"],
+        "other env code": totals["_step"] + totals["_reset"] - cast
+        - totals["scenario sampling"] - totals["mesh building"],
+        "TorchRL (step_and_maybe_reset)": wall - totals["_step"] - totals["_reset"],
+    }
+    cells = ", ".join(f"{k} {1e3 * v / steps0:.2f} ({100 * v / wall:.0f}%)"
+                      for k, v in parts.items())
+    return f"N={n}: {1e3 * wall / steps0:.2f} ms/step = {cells}"
+
+
 def main() -> None:
     from hmrl.envs import EnvConfig, LidarConfig, LidarNavEnv, make_env
 
@@ -77,6 +134,8 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=0.5, help="per measurement and round")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--beams", type=int, default=180)
+    parser.add_argument("--breakdown", action="store_true",
+                        help="also print where a step's time goes (instrumented run)")
     args = parser.parse_args()
     config = EnvConfig(lidar=LidarConfig(num_beams=args.beams))
 
@@ -100,6 +159,10 @@ def main() -> None:
               f"{ratio_obs:>6.2f} {base.episodes:>9}")
         base.env.close()
         full.env.close()
+    if args.breakdown:
+        print("time per step, base env, random actions (instrumented, 3 s):")
+        for n in args.robots:
+            print("  " + breakdown(n, config, args.seed, 3.0))
 
 
 if __name__ == "__main__":
