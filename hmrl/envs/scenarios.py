@@ -75,11 +75,15 @@ class Arena:
 
 @dataclass(frozen=True)
 class Scenario:
-    """One episode's world: arena, start pose ``(x, y, yaw)`` and goal ``(x, y)``, world frame."""
+    """One episode's world: arena, start pose ``(x, y, yaw)`` and goal ``(x, y)``, world frame.
+
+    ``index`` numbers scenarios of a fixed set (e.g. the evaluation scenarios); else None.
+    """
 
     arena: Arena
     start: tuple[float, float, float]
     goal: tuple[float, float]
+    index: int | None = None
 
 
 class ScenarioSource(Protocol):

@@ -1,0 +1,164 @@
+"""The paper's evaluation protocol: E epochs x K episodes with the deterministic policy.
+
+Evaluation scenario ``j`` is always ``source.sample(default_rng([EVAL_NAMESPACE, j]))``: the same
+set for every model and every robot count, and disjoint from the training streams (those come
+from ``SeedSequence(seed)`` with a plain integer seed). Episodes are batched over robots.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+import statistics
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import torch
+from tensordict import TensorDictBase
+from torchrl.envs.utils import ExplorationType, set_exploration_type
+
+from hmrl.envs import EnvConfig, Scenario, make_env, make_scenario_source
+
+__all__ = ["EVAL_NAMESPACE", "EvaluationResult", "EvaluationScenarios", "evaluate"]
+
+#: Mixed into every evaluation scenario's seed; training seeds never contain it.
+EVAL_NAMESPACE = 0x45_56_41_4C  # "EVAL"
+
+OUTCOMES = ("success", "collision", "timeout")
+
+
+class EvaluationScenarios:
+    """Hands out evaluation scenarios 0, 1, 2, ... in order, whichever robot asks."""
+
+    def __init__(self, source, first_index: int = 0) -> None:
+        self.source = source
+        self.static = getattr(source, "static", False)
+        self.next_index = first_index
+
+    def sample(self, rng: np.random.Generator) -> Scenario:
+        j = self.next_index
+        self.next_index += 1
+        scenario = self.source.sample(np.random.default_rng([EVAL_NAMESPACE, j]))
+        return dataclasses.replace(scenario, index=j)
+
+
+@dataclass
+class EvaluationResult:
+    """Per-episode rows (scenario order) and per-epoch summaries."""
+
+    episodes: list[dict] = field(default_factory=list)
+    epochs: list[dict] = field(default_factory=list)
+
+    @property
+    def summary(self) -> dict:
+        n = len(self.episodes)
+        rates = [e["success_rate"] for e in self.epochs]
+        count = {k: sum(ep["outcome"] == k for ep in self.episodes) for k in OUTCOMES}
+        return {
+            "episodes": n,
+            "epochs": len(self.epochs),
+            "success_rate": count["success"] / n,
+            "collision_rate": count["collision"] / n,
+            "timeout_rate": count["timeout"] / n,
+            "success_rate_epoch_mean": statistics.fmean(rates),
+            "success_rate_epoch_std": statistics.stdev(rates) if len(rates) > 1 else 0.0,
+            "local_optimum_episodes": sum(ep["stuck"] for ep in self.episodes),
+            "average_return": statistics.fmean(ep["return"] for ep in self.episodes),
+            "average_steps": statistics.fmean(ep["steps"] for ep in self.episodes),
+        }
+
+    def write(self, out_dir: str | Path) -> Path:
+        out = Path(out_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        for name, rows in (("episodes.csv", self.episodes), ("epochs.csv", self.epochs)):
+            with open(out / name, "w", newline="") as f:
+                writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+                writer.writeheader()
+                writer.writerows(rows)
+        (out / "summary.json").write_text(json.dumps(self.summary, indent=2) + "\n")
+        return out
+
+
+def evaluate(
+    policy: Callable[[TensorDictBase], TensorDictBase],
+    env_config: EnvConfig | None = None,
+    epochs: int = 100,
+    episodes_per_epoch: int = 50,
+    num_robots: int = 25,
+    seed: int = 0,
+    progress: bool = False,
+) -> EvaluationResult:
+    """Run ``epochs x episodes_per_epoch`` evaluation episodes of ``policy``.
+
+    ``policy`` maps a TensorDict with ``"observation"`` (and the env's other keys) to one with
+    ``"action"``; it runs under ``ExplorationType.DETERMINISTIC``. ``seed`` seeds only the env
+    noise; the scenarios are fixed by their index.
+    """
+    env_config = env_config or EnvConfig()
+    total = epochs * episodes_per_epoch
+    num_robots = min(num_robots, total)
+    scenarios = EvaluationScenarios(make_scenario_source(env_config.scenario))
+    env = make_env(num_robots, env_config, seed=seed, scenario_source=scenarios)
+    base = env.base_env
+    rows: dict[int, dict] = {}
+    ret = np.zeros(num_robots)
+    path = np.zeros(num_robots)
+    stuck = np.zeros(num_robots, dtype=bool)
+    steps = np.zeros(num_robots, dtype=np.int64)
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=total, desc="evaluating", unit="ep")
+    td = env.reset()
+    with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
+        while len(rows) < total:
+            index = [s.index for s in base.scenarios]
+            td = policy(td)
+            out, td = env.step_and_maybe_reset(td)
+            nxt = out["next"]
+            ret += nxt["reward"][:, 0].double().numpy()
+            step_xy = (nxt["pose"][:, :2] - out["pose"][:, :2]).double().numpy()
+            path += np.hypot(step_xy[:, 0], step_xy[:, 1])
+            stuck |= nxt["info", "stuck"][:, 0].numpy()
+            steps += 1
+            done = nxt["done"][:, 0].numpy()
+            for i in np.flatnonzero(done):
+                j = index[i]
+                if j < total:
+                    outcome = next(k for k in OUTCOMES if bool(nxt["info", k][i]))
+                    rows[j] = {"episode": j, "epoch": j // episodes_per_epoch,
+                               "outcome": outcome, "stuck": bool(stuck[i]),
+                               "steps": int(steps[i]), "return": round(float(ret[i]), 4),
+                               "path_length": round(float(path[i]), 4)}
+                    if bar is not None:
+                        bar.update(1)
+                ret[i] = path[i] = 0.0
+                stuck[i] = False
+                steps[i] = 0
+    if bar is not None:
+        bar.close()
+    env.close()
+    episodes = [rows[j] for j in range(total)]
+    return EvaluationResult(episodes, _epoch_rows(episodes, epochs))
+
+
+def _epoch_rows(episodes: list[dict], epochs: int) -> list[dict]:
+    out = []
+    for e in range(epochs):
+        eps = [ep for ep in episodes if ep["epoch"] == e]
+        n = len(eps)
+        out.append({
+            "epoch": e,
+            "episodes": n,
+            "successes": sum(ep["outcome"] == "success" for ep in eps),
+            "collisions": sum(ep["outcome"] == "collision" for ep in eps),
+            "timeouts": sum(ep["outcome"] == "timeout" for ep in eps),
+            "success_rate": sum(ep["outcome"] == "success" for ep in eps) / n,
+            "average_reward": round(statistics.fmean(ep["return"] for ep in eps), 4),
+            "local_optima": sum(ep["stuck"] for ep in eps),
+        })
+    return out

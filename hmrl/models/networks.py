@@ -1,0 +1,84 @@
+"""The actor and the TFC/CFC critic of the paper (Fig. 3, Eq. 3), as plain ``nn.Module``s.
+
+Both act on the 24-dim state and the actor-space action in [-1, 1]^2 (the env maps it to
+physical velocities with Eq. 2).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import torch
+from torch import nn
+from torchrl.data import TensorSpec
+from torchrl.modules import Actor as TorchRLActor
+from torchrl.modules import ValueOperator
+
+__all__ = ["CRITIC_MODES", "Actor", "TFCCritic", "make_actor", "make_critic"]
+
+#: ``trainable``: W_Ts, W_Ta, b_Ta learn. ``reference_frozen``: they never receive gradients, as
+#: in the widely used public implementation that reads them through ``.data``.
+CRITIC_MODES = ("trainable", "reference_frozen")
+
+
+class Actor(nn.Module):
+    """state -> FC -> ReLU -> FC -> ReLU -> FC -> tanh -> action in [-1, 1]^2."""
+
+    def __init__(self, state_dim: int = 24, action_dim: int = 2,
+                 widths: Sequence[int] = (800, 600)) -> None:
+        super().__init__()
+        layers: list[nn.Module] = []
+        last = state_dim
+        for w in widths:
+            layers += [nn.Linear(last, w), nn.ReLU()]
+            last = w
+        layers += [nn.Linear(last, action_dim), nn.Tanh()]
+        self.net = nn.Sequential(*layers)
+
+    def forward(self, state: torch.Tensor) -> torch.Tensor:
+        return self.net(state)
+
+
+class TFCCritic(nn.Module):
+    """Q(s, a) with transformation (TFC) and combination (CFC) layers, Eq. (3).
+
+    ``L_s = ReLU(FC(s))``; ``L_c = L_s W_Ts + a W_Ta + b_Ta``; ``Q = FC(ReLU(L_c))``. T_s has
+    no bias of its own (Eq. 3 has only ``b_Ta``). In ``reference_frozen`` mode ``W_Ts``,
+    ``W_Ta`` and ``b_Ta`` are used detached, so they stay at their initial values.
+    """
+
+    def __init__(self, state_dim: int = 24, action_dim: int = 2,
+                 widths: Sequence[int] = (800, 600), mode: str = "trainable") -> None:
+        super().__init__()
+        if mode not in CRITIC_MODES:
+            raise ValueError(f"critic mode must be one of {CRITIC_MODES}, got {mode!r}")
+        if len(widths) != 2:
+            raise ValueError(f"the TFC/CFC critic has exactly two hidden widths, got {widths}")
+        self.mode = mode
+        self.fc_state = nn.Linear(state_dim, widths[0])
+        self.transform_state = nn.Linear(widths[0], widths[1], bias=False)  # T_s: W_Ts
+        self.transform_action = nn.Linear(action_dim, widths[1])  # T_a: W_Ta, b_Ta
+        self.head = nn.Linear(widths[1], 1)
+
+    def forward(self, state: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
+        l_s = torch.relu(self.fc_state(state))
+        w_ts = self.transform_state.weight
+        w_ta, b_ta = self.transform_action.weight, self.transform_action.bias
+        if self.mode == "reference_frozen":
+            w_ts, w_ta, b_ta = w_ts.detach(), w_ta.detach(), b_ta.detach()
+        l_c = l_s @ w_ts.T + action @ w_ta.T + b_ta
+        return self.head(torch.relu(l_c))
+
+
+def make_actor(action_spec: TensorSpec, state_dim: int = 24,
+               widths: Sequence[int] = (800, 600)) -> TorchRLActor:
+    """The deterministic policy as a TorchRL ``Actor``: ``"observation"`` -> ``"action"``."""
+    return TorchRLActor(Actor(state_dim, action_spec.shape[-1], widths),
+                        in_keys=["observation"], spec=action_spec)
+
+
+def make_critic(state_dim: int = 24, action_dim: int = 2, widths: Sequence[int] = (800, 600),
+                mode: str = "trainable") -> ValueOperator:
+    """The critic as a TorchRL ``ValueOperator``: (observation, action) -> state_action_value."""
+    return ValueOperator(TFCCritic(state_dim, action_dim, widths, mode),
+                         in_keys=["observation", "action"])

@@ -1,0 +1,161 @@
+"""Typed configuration of a training / evaluation run (built from the Hydra config)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from hmrl.envs.config import EnvConfig
+
+__all__ = ["AlgoConfig", "EvalConfig", "LoggerConfig", "ModelConfig", "RunConfig", "TrainConfig"]
+
+
+def _positive(section: str, obj, names: tuple[str, ...]) -> None:
+    for name in names:
+        value = getattr(obj, name)
+        if not (isinstance(value, (int, float)) and value > 0):
+            raise ValueError(f"{section}.{name} must be > 0, got {value!r}")
+
+
+@dataclass(frozen=True)
+class ModelConfig:
+    """Actor widths (24 -> w1 -> w2 -> 2) and the TFC/CFC critic's widths and mode."""
+
+    actor_widths: tuple[int, ...] = (800, 600)
+    critic_widths: tuple[int, int] = (800, 600)
+    critic_mode: str = "trainable"
+
+    def __post_init__(self) -> None:
+        from hmrl.models import CRITIC_MODES
+
+        if self.critic_mode not in CRITIC_MODES:
+            raise ValueError(f"model.critic_mode must be one of {CRITIC_MODES}, "
+                             f"got {self.critic_mode!r}")
+        if len(self.critic_widths) != 2 or min(self.critic_widths) < 1:
+            raise ValueError(f"model.critic_widths must be two positive ints, "
+                             f"got {self.critic_widths}")
+        if not self.actor_widths or min(self.actor_widths) < 1:
+            raise ValueError(f"model.actor_widths must be positive ints, got {self.actor_widths}")
+
+
+@dataclass(frozen=True)
+class AlgoConfig:
+    """TD3 hyper-parameters (Table 1 and the text) and the exploration schedule.
+
+    ``tau``: the text says 0.005, Table 1 says 0.05 (see docs/design-choices.md).
+    Exploration: Gaussian noise on the actor-space action, std annealed linearly from
+    ``sigma_init`` to ``sigma_end`` over ``sigma_anneal_frames`` env frames.
+    """
+
+    gamma: float = 0.99
+    tau: float = 0.005
+    lr_actor: float = 1e-3
+    lr_critic: float = 1e-3
+    fused_adam: bool = True
+    policy_noise: float = 0.2
+    noise_clip: float = 0.5
+    policy_delay: int = 2
+    loss_function: str = "l2"
+    batch_size: int = 128
+    utd_ratio: float = 0.25
+    buffer_size: int = 1_000_000
+    buffer_storage: str = "tensor"
+    init_random_frames: int = 5_000
+    sigma_init: float = 1.0
+    sigma_end: float = 0.1
+    sigma_anneal_frames: int = 500_000
+    forced_turn_near_obstacles: bool = False
+    forced_turn_distance: float = 0.6
+    forced_turn_probability: float = 0.15
+
+    def __post_init__(self) -> None:
+        _positive("algo", self, ("lr_actor", "lr_critic", "policy_delay", "batch_size",
+                                 "utd_ratio", "buffer_size", "sigma_anneal_frames", "tau"))
+        if not 0 < self.gamma < 1:
+            raise ValueError(f"algo.gamma must be in (0, 1), got {self.gamma}")
+        if not 0 < self.tau <= 1:
+            raise ValueError(f"algo.tau must be in (0, 1], got {self.tau}")
+        if self.loss_function not in ("l2", "smooth_l1", "l1"):
+            raise ValueError(f"algo.loss_function must be l2, smooth_l1 or l1, "
+                             f"got {self.loss_function!r}")
+        if self.buffer_storage not in ("tensor", "memmap"):
+            raise ValueError(f"algo.buffer_storage must be 'tensor' or 'memmap', "
+                             f"got {self.buffer_storage!r}")
+        if self.init_random_frames < 0 or self.sigma_end < 0 or self.sigma_init < 0:
+            raise ValueError("algo.init_random_frames, sigma_init and sigma_end must be >= 0")
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """Budget and cadence, in env frames (one frame = one robot step)."""
+
+    num_robots: int = 16
+    total_frames: int = 300_000
+    frames_per_batch: int = 256
+    max_wall_minutes: float = 0.0
+    log_every_frames: int = 5_000
+    eval_every_frames: int = 50_000
+    eval_episodes: int = 48
+    checkpoint_every_frames: int = 25_000
+    save_buffer: bool = False
+    torch_threads: int = 1
+
+    def __post_init__(self) -> None:
+        _positive("train", self, ("num_robots", "total_frames", "frames_per_batch",
+                                  "log_every_frames", "checkpoint_every_frames",
+                                  "torch_threads"))
+        if self.frames_per_batch % self.num_robots:
+            raise ValueError(f"train.frames_per_batch={self.frames_per_batch} must be a "
+                             f"multiple of train.num_robots={self.num_robots}")
+        if self.eval_every_frames < 0 or self.eval_episodes < 0 or self.max_wall_minutes < 0:
+            raise ValueError("train.eval_every_frames, eval_episodes, max_wall_minutes >= 0")
+
+
+@dataclass(frozen=True)
+class EvalConfig:
+    """The paper's protocol: ``epochs`` x ``episodes_per_epoch`` (paper: 100 x 50)."""
+
+    epochs: int = 20
+    episodes_per_epoch: int = 50
+    num_robots: int = 25
+    checkpoint: str | None = None
+    out_dir: str | None = None
+
+    def __post_init__(self) -> None:
+        _positive("eval", self, ("epochs", "episodes_per_epoch", "num_robots"))
+
+
+@dataclass(frozen=True)
+class LoggerConfig:
+    """``backend``: ``csv`` (metrics.csv only) or ``tensorboard`` (also TensorBoard events)."""
+
+    backend: str = "csv"
+    progress_bar: bool = True
+
+    def __post_init__(self) -> None:
+        if self.backend not in ("csv", "tensorboard"):
+            raise ValueError(f"logger.backend must be 'csv' or 'tensorboard', "
+                             f"got {self.backend!r}")
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """Everything one run needs; ``fusion``, ``ltp`` and ``human`` are the later components."""
+
+    name: str = "basic_drl"
+    seed: int = 0
+    resume: bool = False
+    env: EnvConfig = field(default_factory=EnvConfig)
+    model: ModelConfig = field(default_factory=ModelConfig)
+    algo: AlgoConfig = field(default_factory=AlgoConfig)
+    train: TrainConfig = field(default_factory=TrainConfig)
+    eval: EvalConfig = field(default_factory=EvalConfig)
+    logger: LoggerConfig = field(default_factory=LoggerConfig)
+    fusion: str = "none"
+    ltp: str = "none"
+    human: str = "none"
+
+    def __post_init__(self) -> None:
+        for axis in ("fusion", "ltp", "human"):
+            if getattr(self, axis) != "none":
+                raise ValueError(f"{axis}={getattr(self, axis)!r}: only 'none' is available "
+                                 "in this version")

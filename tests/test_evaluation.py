@@ -1,0 +1,64 @@
+import numpy as np
+import pytest
+
+from hmrl.evaluation import EVAL_NAMESPACE, EvaluationScenarios, evaluate
+from hmrl.envs import EnvConfig, ProceduralArena
+from hmrl.envs.config import TerminationConfig
+from hmrl.policies import ConstantPolicy
+
+
+def test_driving_straight_collides_every_time():
+    # full speed ahead: in a walled arena every episode ends in a collision, none is stuck
+    result = evaluate(ConstantPolicy((1.0, 0.0)), epochs=2, episodes_per_epoch=6, num_robots=4)
+    assert [e["collisions"] for e in result.epochs] == [6, 6]
+    assert result.summary["success_rate"] == 0.0
+    assert result.summary["local_optimum_episodes"] == 0
+    assert [ep["episode"] for ep in result.episodes] == list(range(12))
+    # -100 at the wall, at most +0.5 per step of the drive before it
+    assert all(-100 <= ep["return"] < -100 + 0.5 * ep["steps"] for ep in result.episodes)
+    assert all(ep["path_length"] > 0 for ep in result.episodes)
+
+
+def test_turning_in_place_times_out_stuck():
+    cfg = EnvConfig(termination=TerminationConfig(max_steps=60))
+    result = evaluate(ConstantPolicy((-1.0, 1.0)), cfg, epochs=1, episodes_per_epoch=5,
+                      num_robots=5)
+    assert result.epochs[0]["timeouts"] == 5 and result.epochs[0]["local_optima"] == 5
+    assert all(ep["steps"] == 60 for ep in result.episodes)
+    # turning in place: v = 0, so the noisy executed v drifts only a little
+    assert all(ep["path_length"] < 0.5 for ep in result.episodes)
+
+
+def test_scenarios_do_not_depend_on_robot_count():
+    a = EvaluationScenarios(ProceduralArena())
+    first = [a.sample(None) for _ in range(3)]
+    again = EvaluationScenarios(ProceduralArena())
+    assert [s.index for s in first] == [0, 1, 2]
+    for s, t in zip(first, [again.sample(np.random.default_rng(99)) for _ in range(3)],
+                    strict=True):
+        np.testing.assert_array_equal(s.arena.boxes, t.arena.boxes)
+        assert s.start == t.start and s.goal == t.goal
+    # a training stream with the same small integer seed draws other scenarios
+    train = ProceduralArena().sample(np.random.default_rng(np.random.SeedSequence(0).spawn(1)[0]))
+    assert train.start != first[0].start
+    assert EVAL_NAMESPACE > 2**16
+
+
+def test_results_are_written(tmp_path):
+    result = evaluate(ConstantPolicy((1.0, 0.0)), epochs=1, episodes_per_epoch=3, num_robots=3)
+    out = result.write(tmp_path)
+    assert (out / "episodes.csv").read_text().count("\n") == 4
+    assert "success_rate" in (out / "summary.json").read_text()
+
+
+@pytest.mark.parametrize("robots", [1, 7])
+def test_outcomes_same_for_any_robot_count_without_noise(robots):
+    from hmrl.envs.config import NoiseConfig
+
+    cfg = EnvConfig(noise=NoiseConfig(0, 0, 0, 0))
+    result = evaluate(ConstantPolicy((0.6, 0.0)), cfg, epochs=1, episodes_per_epoch=7,
+                      num_robots=robots)
+    steps = [ep["steps"] for ep in result.episodes]
+    reference = evaluate(ConstantPolicy((0.6, 0.0)), cfg, epochs=1, episodes_per_epoch=7,
+                         num_robots=3)
+    assert steps == [ep["steps"] for ep in reference.episodes]
