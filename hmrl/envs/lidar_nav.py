@@ -146,6 +146,19 @@ class LidarNavEnv(EnvBase):
         self._scenario_rngs = [np.random.default_rng(c) for c in children[:-1]]
         self._noise_rng = np.random.default_rng(children[-1])
 
+    def rng_state(self) -> dict:
+        """The scenario and noise generators' states (for checkpoints)."""
+        return {"scenario": [g.bit_generator.state for g in self._scenario_rngs],
+                "noise": self._noise_rng.bit_generator.state}
+
+    def set_rng_state(self, state: dict) -> None:
+        if len(state["scenario"]) != self.num_robots:
+            raise ValueError(f"RNG state is for {len(state['scenario'])} robots, this env has "
+                             f"{self.num_robots}")
+        for g, s in zip(self._scenario_rngs, state["scenario"], strict=True):
+            g.bit_generator.state = s
+        self._noise_rng.bit_generator.state = state["noise"]
+
     # ------------------------------------------------------------------ geometry helpers
     def _install_arena(self, i: int, arena: Arena) -> None:
         if self.world.arenas[i] is not arena:

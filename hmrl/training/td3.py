@@ -103,7 +103,7 @@ def td3_update(td3: TD3, batch: TensorDictBase, policy_delay: int = 2) -> dict[s
     td3.critic_optimizer.step()
     td3.updates += 1
     pred = meta["pred_value"].detach()
-    metrics = {"loss_qvalue": float(q_loss), "q_mean": float(pred.mean()),
+    metrics = {"loss_qvalue": float(q_loss.detach()), "q_mean": float(pred.mean()),
                "q_max": float(pred.max())}
     if td3.updates % policy_delay == 0:
         actor_loss, _ = td3.loss.actor_loss(batch)
@@ -111,7 +111,7 @@ def td3_update(td3: TD3, batch: TensorDictBase, policy_delay: int = 2) -> dict[s
         actor_loss.backward()
         td3.actor_optimizer.step()
         td3.target_updater.step()
-        metrics["loss_actor"] = float(actor_loss)
+        metrics["loss_actor"] = float(actor_loss.detach())
     return metrics
 
 

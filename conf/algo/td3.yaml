@@ -1,0 +1,21 @@
+# TD3 (hmrl.training.AlgoConfig). Table 1: lr 0.001, policy delay 2.
+gamma: 0.99
+tau: 0.005                 # the text's value; Table 1 says 0.05 (docs/design-choices.md)
+lr_actor: 1.0e-3
+lr_critic: 1.0e-3
+fused_adam: true
+policy_noise: 0.2          # target policy smoothing
+noise_clip: 0.5
+policy_delay: 2
+loss_function: l2          # TorchRL's default would be smooth_l1; the paper's L is squared
+batch_size: 128
+utd_ratio: 0.25            # gradient updates per env frame
+buffer_size: 1000000
+buffer_storage: tensor     # or memmap
+init_random_frames: 5000
+sigma_init: 1.0            # exploration std (actor space), annealed linearly
+sigma_end: 0.1
+sigma_anneal_frames: 500000
+forced_turn_near_obstacles: false
+forced_turn_distance: 0.6
+forced_turn_probability: 0.15

@@ -1,0 +1,6 @@
+# The evaluation protocol: epochs x episodes_per_epoch on the fixed evaluation scenarios.
+epochs: 20
+episodes_per_epoch: 50
+num_robots: 25
+checkpoint: null
+out_dir: null

@@ -1,0 +1,2 @@
+backend: tensorboard
+progress_bar: true

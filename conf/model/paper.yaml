@@ -1,0 +1,4 @@
+# The paper's networks (Fig. 3): actor 24-800-600-2, TFC/CFC critic 24-800-600-1.
+actor_widths: [800, 600]
+critic_widths: [800, 600]
+critic_mode: trainable     # or reference_frozen: W_Ts, W_Ta, b_Ta never learn

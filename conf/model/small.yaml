@@ -1,0 +1,4 @@
+# Narrower networks for the 2-core, 1-hour budget (same architecture).
+actor_widths: [400, 300]
+critic_widths: [400, 300]
+critic_mode: trainable

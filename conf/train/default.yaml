@@ -1,0 +1,10 @@
+num_robots: 16
+total_frames: 300000
+frames_per_batch: 256
+max_wall_minutes: 0        # 0 = no wall-clock limit; else checkpoint and stop after it
+log_every_frames: 5000
+eval_every_frames: 50000
+eval_episodes: 48
+checkpoint_every_frames: 25000
+save_buffer: false         # true: the replay buffer is dumped with each checkpoint
+torch_threads: 1

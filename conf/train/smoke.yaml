@@ -1,0 +1,11 @@
+# A few hundred frames: tests and a quick check that everything runs.
+num_robots: 4
+total_frames: 400
+frames_per_batch: 40
+max_wall_minutes: 0
+log_every_frames: 100
+eval_every_frames: 0
+eval_episodes: 0
+checkpoint_every_frames: 200
+save_buffer: false
+torch_threads: 1
