@@ -173,6 +173,8 @@ def train(cfg: RunConfig, run_dir: str | Path) -> dict:
                 print(f"stopping: wall-clock budget of {tc.max_wall_minutes} min reached")
                 break
             t_env = time.perf_counter()
+        if window.frames:
+            log.write(window.flush(counters, td3, float(noise.sigma)))
     finally:
         collector.shutdown()
         log.close()

@@ -1,0 +1,99 @@
+import pytest
+import torch
+from tensordict import TensorDict
+from torchrl.data import Bounded
+
+from hmrl.models import TFCCritic, make_actor, make_critic
+from hmrl.training import AlgoConfig, ModelConfig, make_td3
+from hmrl.training.td3 import td3_update
+
+SPEC = Bounded(-1.0, 1.0, shape=(2,))
+SMALL = ModelConfig(actor_widths=(32, 24), critic_widths=(32, 24))
+
+
+def batch(n, seed=0):
+    g = torch.Generator().manual_seed(seed)
+    return TensorDict({
+        "observation": torch.rand(n, 24, generator=g) * 5,
+        "action": torch.rand(n, 2, generator=g) * 2 - 1,
+        "next": {"observation": torch.rand(n, 24, generator=g) * 5,
+                 "reward": torch.randn(n, 1, generator=g),
+                 "done": torch.zeros(n, 1, dtype=torch.bool),
+                 "terminated": torch.zeros(n, 1, dtype=torch.bool)},
+    }, [n])
+
+
+@pytest.mark.parametrize("n", [1, 32])
+def test_shapes_through_actor_critic_and_loss(n):
+    td = batch(n)
+    actor = make_actor(SPEC, widths=(32, 24))
+    out = actor(td.clone())
+    assert out["action"].shape == (n, 2) and out["action"].abs().max() <= 1
+    critic = make_critic(widths=(32, 24))
+    assert critic(td.clone())["state_action_value"].shape == (n, 1)
+    td3 = make_td3(SPEC, SMALL, AlgoConfig())
+    losses = td3.loss(td.clone())
+    assert losses["loss_qvalue"].shape == () and losses["loss_actor"].shape == ()
+    assert losses["pred_value"].shape == (2, n)  # twin critics
+
+
+def test_tfc_cfc_critic_is_eq3():
+    critic = TFCCritic(3, 2, (4, 5))
+    s, a = torch.randn(6, 3), torch.randn(6, 2)
+    l_s = torch.relu(critic.fc_state(s))
+    l_c = l_s @ critic.transform_state.weight.T + a @ critic.transform_action.weight.T \
+        + critic.transform_action.bias
+    torch.testing.assert_close(critic(s, a), critic.head(torch.relu(l_c)))
+    assert critic.transform_state.bias is None
+
+
+@pytest.mark.parametrize("mode, frozen", [("trainable", False), ("reference_frozen", True)])
+def test_gradient_flow_per_critic_mode(mode, frozen):
+    critic = TFCCritic(24, 2, (16, 8), mode=mode)
+    critic(torch.randn(4, 24), torch.randn(4, 2)).sum().backward()
+    grads = {n: p.grad is not None for n, p in critic.named_parameters()}
+    assert grads["fc_state.weight"] and grads["head.weight"]
+    for name in ("transform_state.weight", "transform_action.weight",
+                 "transform_action.bias"):
+        assert grads[name] is not frozen, name
+
+
+def test_frozen_weights_stay_at_init_through_td3_updates():
+    td3 = make_td3(SPEC, ModelConfig((32, 24), (32, 24), "reference_frozen"), AlgoConfig())
+    params = td3.loss.qvalue_network_params
+    before = params["module", "transform_state", "weight"].clone()
+    head_before = params["module", "head", "weight"].clone()
+    for i in range(4):
+        td3_update(td3, batch(16, i))
+    torch.testing.assert_close(params["module", "transform_state", "weight"], before)
+    assert not torch.allclose(params["module", "head", "weight"], head_before)
+
+
+def test_twin_critics_start_different():
+    td3 = make_td3(SPEC, SMALL, AlgoConfig())
+    w = td3.loss.qvalue_network_params["module", "fc_state", "weight"]
+    assert w.shape[0] == 2 and not torch.allclose(w[0], w[1])
+
+
+def test_loss_steps_reduce_critic_loss_on_a_fixed_batch():
+    torch.manual_seed(0)
+    td3 = make_td3(SPEC, SMALL, AlgoConfig(lr_critic=1e-3))
+    fixed = batch(64)
+    first = td3_update(td3, fixed.clone())["loss_qvalue"]
+    for _ in range(60):
+        last = td3_update(td3, fixed.clone())["loss_qvalue"]
+    assert last < 0.5 * first
+    assert td3.updates == 61
+
+
+def test_actor_update_every_second_step():
+    td3 = make_td3(SPEC, SMALL, AlgoConfig())
+    metrics = [td3_update(td3, batch(8, i), policy_delay=2) for i in range(4)]
+    assert ["loss_actor" in m for m in metrics] == [False, True, False, True]
+
+
+def test_invalid_model_config():
+    with pytest.raises(ValueError, match="critic_mode"):
+        ModelConfig(critic_mode="frozen")
+    with pytest.raises(ValueError, match="critic_widths"):
+        ModelConfig(critic_widths=(10,))

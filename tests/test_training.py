@@ -1,0 +1,88 @@
+import csv
+import json
+from pathlib import Path
+
+import pytest
+import torch
+from hydra import compose, initialize_config_dir
+
+from hmrl.cli import run_config
+from hmrl.config import ConfigError, from_dict
+from hmrl.training import RunConfig, train
+from hmrl.training.checkpoint import load_checkpoint
+from hmrl.training.policy import load_actor
+
+CONF = Path(__file__).resolve().parents[1] / "conf"
+TINY = ["train=smoke", "model=small", "algo.init_random_frames=80", "algo.batch_size=16",
+        "model.actor_widths=[32,32]", "model.critic_widths=[32,32]", "logger.progress_bar=false",
+        "algo.buffer_size=10000"]
+
+
+def compose_run(*overrides) -> RunConfig:
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        return run_config(compose(config_name="config", overrides=list(overrides)))
+
+
+def test_tiny_run_checkpoints_and_resumes(tmp_path):
+    cfg = compose_run(*TINY)
+    summary = train(cfg, tmp_path)
+    assert summary["frames"] == 400 and summary["updates"] > 0
+    ckpt = load_checkpoint(tmp_path / "checkpoints" / "last.pt")
+    assert ckpt["counters"]["frames"] == 400
+    assert set(ckpt) >= {"td3", "exploration", "counters", "rng", "env_rng", "config"}
+    sigma_before = float(ckpt["exploration"]["sigma"])
+    with pytest.raises(FileExistsError, match="resume=true"):
+        train(cfg, tmp_path)
+    longer = compose_run(*TINY, "train.total_frames=600", "resume=true")
+    summary = train(longer, tmp_path)
+    assert summary["frames"] == 600
+    ckpt = load_checkpoint(tmp_path / "checkpoints" / "last.pt")
+    assert ckpt["counters"]["frames"] == 600
+    assert ckpt["td3"]["updates"] > 0 and float(ckpt["exploration"]["sigma"]) < sigma_before
+    frames = [int(r["frames"]) for r in csv.DictReader(open(tmp_path / "metrics.csv"))]
+    assert frames == sorted(frames) and frames[-1] == 600 and len(set(frames)) == len(frames)
+    # the saved actor is loadable and deterministic
+    actor = load_actor(tmp_path / "actor.pt")
+    td = {"observation": torch.rand(3, 24)}
+    from tensordict import TensorDict
+
+    a = actor(TensorDict(td, [3]))["action"]
+    b = load_actor(tmp_path / "checkpoints" / "last.pt")(TensorDict(td, [3]))["action"]
+    torch.testing.assert_close(a, b)
+    assert json.loads((tmp_path / "config.json").read_text())["name"] == "basic_drl"
+
+
+def test_resume_without_checkpoint_fails(tmp_path):
+    with pytest.raises(FileNotFoundError, match="no checkpoint"):
+        train(compose_run(*TINY, "resume=true"), tmp_path)
+
+
+@pytest.mark.parametrize("experiment", sorted(p.stem for p in (CONF / "experiment").glob("*")))
+def test_every_experiment_composes(experiment):
+    cfg = compose_run(f"experiment={experiment}")
+    assert cfg.name == experiment
+
+
+@pytest.mark.parametrize("group", ["model", "train", "eval", "logger", "algo"])
+def test_every_group_option_composes(group):
+    for option in sorted(p.stem for p in (CONF / group).glob("*.yaml")):
+        compose_run(f"{group}={option}")
+
+
+@pytest.mark.parametrize("override, match", [
+    ("algo.tau=0", "tau"),
+    ("algo.loss_function=huber", "loss_function"),
+    ("model.critic_mode=frozen", "critic_mode"),
+    ("+algo.learning_rate=0.1", "learning_rate"),
+    ("train.frames_per_batch=250", "multiple"),
+    ("fusion=hmcdm", "fusion"),
+])
+def test_invalid_overrides_fail_clearly(override, match):
+    with pytest.raises(ConfigError, match=match):
+        compose_run(override)
+
+
+def test_run_config_defaults_match_dataclass():
+    cfg = compose_run()
+    assert cfg.algo == from_dict(type(cfg.algo), {})
+    assert cfg.env == from_dict(type(cfg.env), {})
