@@ -11,7 +11,7 @@ from hmrl.envs import EnvConfig, LidarNavEnv, make_env
 from hmrl.envs.config import LidarConfig, RobotConfig
 from hmrl.geometry import beam_angles
 
-from .conftest import exact_config, fixed_env, make_arena
+from .conftest import fixed_env, make_arena
 
 EXPECTED_KEYS = {
     ("nav", "sectors"): ((20,), torch.float32),

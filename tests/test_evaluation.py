@@ -1,9 +1,9 @@
 import numpy as np
 import pytest
 
-from hmrl.evaluation import EVAL_NAMESPACE, EvaluationScenarios, evaluate
 from hmrl.envs import EnvConfig, ProceduralArena
 from hmrl.envs.config import TerminationConfig
+from hmrl.evaluation import EVAL_NAMESPACE, EvaluationScenarios, evaluate
 from hmrl.policies import ConstantPolicy
 
 

@@ -155,7 +155,8 @@ def _box_row(cx: float, cy: float, sx: float, sy: float, yaw: float = 0.0) -> li
 def _place(rows: list[list[float]], x: float, y: float, yaw: float) -> list[list[float]]:
     """Rotate local box rows by ``yaw`` about the shape origin and translate them to (x, y)."""
     c, s = math.cos(yaw), math.sin(yaw)
-    return [[x + c * r[0] - s * r[1], y + s * r[0] + c * r[1], r[2], r[3], r[4] + yaw] for r in rows]
+    return [[x + c * r[0] - s * r[1], y + s * r[0] + c * r[1], r[2], r[3], r[4] + yaw]
+            for r in rows]
 
 
 def u_trap(width: float, depth: float, thickness: float) -> list[list[float]]:
@@ -176,7 +177,8 @@ def l_wall(length: float, thickness: float) -> list[list[float]]:
     ]
 
 
-def boundary_walls(xmin: float, ymin: float, xmax: float, ymax: float, t: float) -> list[list[float]]:
+def boundary_walls(xmin: float, ymin: float, xmax: float, ymax: float,
+                   t: float) -> list[list[float]]:
     """Four walls whose inner faces are exactly the given rectangle."""
     w, h = xmax - xmin, ymax - ymin
     cx, cy = (xmin + xmax) / 2, (ymin + ymax) / 2

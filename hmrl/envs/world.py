@@ -155,7 +155,8 @@ class ArenaWorld:
         xmin, ymin, xmax, ymax = arena.bounds
         extent = max(abs(xmin), abs(xmax), abs(ymin), abs(ymax)) + 1.0
         if len(arena.boxes):
-            extent = max(extent, float(np.abs(arena.boxes[:, :2]).max() + arena.boxes[:, 2:4].max()))
+            reach = np.abs(arena.boxes[:, :2]).max() + arena.boxes[:, 2:4].max()
+            extent = max(extent, float(reach))
         if extent > self._extent:  # a bigger map: re-grid every arena
             self._layout(max(extent, 2 * self._extent))
             self._rebuild_all()

@@ -9,7 +9,13 @@ from hmrl.training.config import (
     TrainConfig,
 )
 from hmrl.training.loop import train
-from hmrl.training.td3 import REPLAY_KEYS, TD3, make_exploration_policy, make_replay_buffer, make_td3
+from hmrl.training.td3 import (
+    REPLAY_KEYS,
+    TD3,
+    make_exploration_policy,
+    make_replay_buffer,
+    make_td3,
+)
 
 __all__ = [
     "REPLAY_KEYS",

@@ -85,7 +85,7 @@ def train(cfg: RunConfig, run_dir: str | Path) -> dict:
     run_dir.mkdir(parents=True, exist_ok=True)
     torch.set_num_threads(cfg.train.torch_threads)
     torch.manual_seed(cfg.seed)
-    np.random.seed(cfg.seed)
+    np.random.seed(cfg.seed)  # noqa: NPY002 (libraries drawing from the global RNG)
 
     env = _make_train_env(cfg)
     action_spec = env.action_spec_unbatched
