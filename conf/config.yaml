@@ -8,16 +8,15 @@ defaults:
   - train: default
   - eval: default
   - logger: csv
+  - fusion: none
+  - human: none
   - experiment: basic_drl
 
 name: ???            # set by the experiment
 seed: 0
 resume: false        # true: continue the run in hydra.run.dir from its last checkpoint
-# Later components (H-MCDM fusion, LTP, human operators) get their groups with their issues;
-# until then only "none" is accepted.
-fusion: none
+# LTP (local target points) gets its group with its issue; until then only "none".
 ltp: none
-human: none
 
 hydra:
   run:

@@ -56,11 +56,19 @@ def _evaluate(run, out_dir: Path) -> None:
     from hmrl.evaluation import evaluate
     from hmrl.training.policy import load_actor
 
-    if not run.eval.checkpoint:
+    human_only = run.fusion.mode == "human_only"
+    if human_only:
+        from hmrl.policies import ConstantPolicy
+
+        actor = ConstantPolicy((-1.0, 0.0))  # a_m is ignored: the operator drives
+    elif not run.eval.checkpoint:
         sys.exit("hmrl-eval: set eval.checkpoint=<actor.pt or checkpoints/last.pt>")
-    actor = load_actor(run.eval.checkpoint)
+    else:
+        actor = load_actor(run.eval.checkpoint)
+    with_human = human_only or run.eval.with_human
     result = evaluate(actor, run.env, run.eval.epochs, run.eval.episodes_per_epoch,
-                      run.eval.num_robots, seed=run.seed, progress=run.logger.progress_bar)
+                      run.eval.num_robots, seed=run.seed, progress=run.logger.progress_bar,
+                      fusion=run.fusion if with_human else None, human=run.human)
     target = Path(run.eval.out_dir) if run.eval.out_dir else out_dir
     result.write(target)
     print(json.dumps({"checkpoint": run.eval.checkpoint, **result.summary}))

@@ -68,6 +68,8 @@ class EvaluationResult:
             "local_optimum_episodes": sum(ep["stuck"] for ep in self.episodes),
             "average_return": statistics.fmean(ep["return"] for ep in self.episodes),
             "average_steps": statistics.fmean(ep["steps"] for ep in self.episodes),
+            **({"takeover_rate": statistics.fmean(ep["takeover_rate"] for ep in self.episodes)}
+               if self.episodes and "takeover_rate" in self.episodes[0] else {}),
         }
 
     def write(self, out_dir: str | Path) -> Path:
@@ -90,24 +92,34 @@ def evaluate(
     num_robots: int = 25,
     seed: int = 0,
     progress: bool = False,
+    fusion=None,
+    human=None,
 ) -> EvaluationResult:
     """Run ``epochs x episodes_per_epoch`` evaluation episodes of ``policy``.
 
     ``policy`` maps a TensorDict with ``"observation"`` (and the env's other keys) to one with
     ``"action"``; it runs under ``ExplorationType.DETERMINISTIC``. ``seed`` seeds only the env
-    noise; the scenarios are fixed by their index.
+    noise (and the operator); the scenarios are fixed by their index. With ``fusion`` (a
+    :class:`~hmrl.human.FusionConfig` whose mode is not ``none``) and ``human``, a human
+    operator takes part as in training; episodes then also report the takeover rate.
     """
     env_config = env_config or EnvConfig()
     total = epochs * episodes_per_epoch
     num_robots = min(num_robots, total)
     scenarios = EvaluationScenarios(make_scenario_source(env_config.scenario))
     env = make_env(num_robots, env_config, seed=seed, scenario_source=scenarios)
+    with_human = fusion is not None and fusion.mode != "none"
+    if with_human:
+        from hmrl.training.loop import add_human_transforms
+
+        add_human_transforms(env, fusion, human, seed)
     base = env.base_env
     rows: dict[int, dict] = {}
     ret = np.zeros(num_robots)
     path = np.zeros(num_robots)
     stuck = np.zeros(num_robots, dtype=bool)
     steps = np.zeros(num_robots, dtype=np.int64)
+    active = np.zeros(num_robots, dtype=np.int64)
     bar = None
     if progress:
         from tqdm import tqdm
@@ -125,6 +137,8 @@ def evaluate(
             path += np.hypot(step_xy[:, 0], step_xy[:, 1])
             stuck |= nxt["info", "stuck"][:, 0].numpy()
             steps += 1
+            if with_human:
+                active += nxt["hmcdm", "human_active"][:, 0].numpy()
             done = nxt["done"][:, 0].numpy()
             for i in np.flatnonzero(done):
                 j = index[i]
@@ -134,11 +148,14 @@ def evaluate(
                                "outcome": outcome, "stuck": bool(stuck[i]),
                                "steps": int(steps[i]), "return": round(float(ret[i]), 4),
                                "path_length": round(float(path[i]), 4)}
+                    if with_human:
+                        rows[j]["takeover_rate"] = round(float(active[i] / steps[i]), 4)
                     if bar is not None:
                         bar.update(1)
                 ret[i] = path[i] = 0.0
                 stuck[i] = False
                 steps[i] = 0
+                active[i] = 0
     if bar is not None:
         bar.close()
     env.close()

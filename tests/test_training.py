@@ -86,3 +86,33 @@ def test_run_config_defaults_match_dataclass():
     cfg = compose_run()
     assert cfg.algo == from_dict(type(cfg.algo), {})
     assert cfg.env == from_dict(type(cfg.env), {})
+
+
+def test_tiny_hmcdm_run_logs_takeover_and_stores_fused_actions(tmp_path):
+    cfg = compose_run(*TINY, "experiment=hmcdm", "human=oracle",
+                      "human.simulated.bout_probability=0.2")
+    summary = train(cfg, tmp_path)
+    assert summary["frames"] == 400
+    rows = list(csv.DictReader(open(tmp_path / "metrics.csv")))
+    takeover = [float(r["takeover_rate"]) for r in rows]
+    assert all(0.0 <= t <= 1.0 for t in takeover) and max(takeover) > 0.0
+    assert all(float(r["w_m"]) == pytest.approx(0.5) for r in rows)
+
+
+def test_model_100ep_stops_after_its_episodes(tmp_path):
+    cfg = compose_run(*TINY, "experiment=model_100ep", "train.max_episodes=6",
+                      "train.total_frames=4000", "human=oracle")
+    summary = train(cfg, tmp_path)
+    assert 6 <= summary["episodes"] and summary["frames"] < 4000
+
+
+def test_human_only_evaluation_uses_the_operator():
+    from hmrl.evaluation import evaluate
+    from hmrl.policies import ConstantPolicy
+
+    cfg = compose_run("experiment=human_only", "human=oracle")
+    result = evaluate(ConstantPolicy((-1.0, 0.0)), cfg.env, epochs=1, episodes_per_epoch=4,
+                      num_robots=4, fusion=cfg.fusion, human=cfg.human)
+    assert result.summary["takeover_rate"] == 1.0
+    # a machine that never moves, overridden by the operator: the robots go places
+    assert all(ep["path_length"] > 1.0 for ep in result.episodes)

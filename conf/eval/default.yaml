@@ -4,3 +4,4 @@ episodes_per_epoch: 50
 num_robots: 25
 checkpoint: null
 out_dir: null
+with_human: false

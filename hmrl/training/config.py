@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from hmrl.envs.config import EnvConfig
+from hmrl.human.config import FusionConfig, HumanConfig
 
 __all__ = ["AlgoConfig", "EvalConfig", "LoggerConfig", "ModelConfig", "RunConfig", "TrainConfig"]
 
@@ -98,6 +99,7 @@ class TrainConfig:
     checkpoint_every_frames: int = 25_000
     save_buffer: bool = False
     torch_threads: int = 1
+    max_episodes: int = 0
 
     def __post_init__(self) -> None:
         _positive("train", self, ("num_robots", "total_frames", "frames_per_batch",
@@ -106,19 +108,25 @@ class TrainConfig:
         if self.frames_per_batch % self.num_robots:
             raise ValueError(f"train.frames_per_batch={self.frames_per_batch} must be a "
                              f"multiple of train.num_robots={self.num_robots}")
-        if self.eval_every_frames < 0 or self.eval_episodes < 0 or self.max_wall_minutes < 0:
-            raise ValueError("train.eval_every_frames, eval_episodes, max_wall_minutes >= 0")
+        if min(self.eval_every_frames, self.eval_episodes, self.max_wall_minutes,
+               self.max_episodes) < 0:
+            raise ValueError("train.eval_every_frames, eval_episodes, max_wall_minutes and "
+                             "max_episodes must be >= 0")
 
 
 @dataclass(frozen=True)
 class EvalConfig:
-    """The paper's protocol: ``epochs`` x ``episodes_per_epoch`` (paper: 100 x 50)."""
+    """The paper's protocol: ``epochs`` x ``episodes_per_epoch`` (paper: 100 x 50).
+
+    ``with_human``: the run's operator and fusion take part (H-MCDM policies are evaluated
+    alone by default, as in the paper; ``human_only`` always uses the operator)."""
 
     epochs: int = 20
     episodes_per_epoch: int = 50
     num_robots: int = 25
     checkpoint: str | None = None
     out_dir: str | None = None
+    with_human: bool = False
 
     def __post_init__(self) -> None:
         _positive("eval", self, ("epochs", "episodes_per_epoch", "num_robots"))
@@ -139,7 +147,7 @@ class LoggerConfig:
 
 @dataclass(frozen=True)
 class RunConfig:
-    """Everything one run needs; ``fusion``, ``ltp`` and ``human`` are the later components."""
+    """Everything one run needs. ``ltp`` is the next component (only ``none`` for now)."""
 
     name: str = "basic_drl"
     seed: int = 0
@@ -150,12 +158,13 @@ class RunConfig:
     train: TrainConfig = field(default_factory=TrainConfig)
     eval: EvalConfig = field(default_factory=EvalConfig)
     logger: LoggerConfig = field(default_factory=LoggerConfig)
-    fusion: str = "none"
+    fusion: FusionConfig = field(default_factory=FusionConfig)
+    human: HumanConfig = field(default_factory=HumanConfig)
     ltp: str = "none"
-    human: str = "none"
 
     def __post_init__(self) -> None:
-        for axis in ("fusion", "ltp", "human"):
-            if getattr(self, axis) != "none":
-                raise ValueError(f"{axis}={getattr(self, axis)!r}: only 'none' is available "
-                                 "in this version")
+        if self.ltp != "none":
+            raise ValueError(f"ltp={self.ltp!r}: only 'none' is available in this version")
+        if self.fusion.mode != "none" and self.human.operator == "none":
+            raise ValueError(f"fusion.mode={self.fusion.mode!r} needs a human operator "
+                             "(human=expert, novice, ...)")

@@ -17,6 +17,15 @@ from torchrl.envs import RewardSum
 from hmrl.config import to_dict
 from hmrl.envs import make_env
 from hmrl.evaluation import evaluate
+from hmrl.human import (
+    HMCDM_KEYS,
+    HMCDMFusion,
+    HumanInput,
+    alert_detector,
+    make_operator,
+    make_weight,
+    store_executed_action,
+)
 from hmrl.training.checkpoint import load_checkpoint, rng_state, save_checkpoint, set_rng_state
 from hmrl.training.config import RunConfig
 from hmrl.training.td3 import (
@@ -34,7 +43,8 @@ CHECKPOINT = "checkpoints/last.pt"
 METRIC_FIELDS = (
     "frames", "updates", "episodes", "wall_s", "episode_return", "success_rate",
     "collision_rate", "timeout_rate", "q_mean", "q_max", "loss_qvalue", "loss_actor", "sigma",
-    "env_frames_per_s", "updates_per_s", "eval_success_rate",
+    "env_frames_per_s", "updates_per_s", "eval_success_rate", "takeover_rate", "human_effort",
+    "w_m",
 )
 
 
@@ -67,9 +77,26 @@ class MetricsLog:
 
 
 def _make_train_env(cfg: RunConfig):
+    """The standard env stack, the H-MCDM transforms when fusion is on, and episode returns.
+
+    Returns the env and the w_m schedule (None without fusion)."""
     env = make_env(cfg.train.num_robots, cfg.env, seed=cfg.seed)
+    weight = None
+    if cfg.fusion.mode != "none":
+        weight = add_human_transforms(env, cfg.fusion, cfg.human, cfg.seed)
     env.append_transform(RewardSum())
-    return env
+    return env, weight
+
+
+def add_human_transforms(env, fusion, human, seed: int):
+    """Append alert, fusion and human-input transforms (in the order their inverse path
+    needs); returns the shared w_m schedule."""
+    weight = make_weight(fusion)
+    env.append_transform(alert_detector(fusion.alert_window))
+    env.append_transform(HMCDMFusion(weight, "human_only" if fusion.mode == "human_only"
+                                     else "fuse"))
+    env.append_transform(HumanInput(make_operator(human, seed), weight))
+    return weight
 
 
 def train(cfg: RunConfig, run_dir: str | Path) -> dict:
@@ -87,7 +114,8 @@ def train(cfg: RunConfig, run_dir: str | Path) -> dict:
     torch.manual_seed(cfg.seed)
     np.random.seed(cfg.seed)  # noqa: NPY002 (libraries drawing from the global RNG)
 
-    env = _make_train_env(cfg)
+    env, weight = _make_train_env(cfg)
+    replay_keys = REPLAY_KEYS + (HMCDM_KEYS if weight is not None else ())
     action_spec = env.action_spec_unbatched
     td3 = make_td3(action_spec, cfg.model, cfg.algo,
                    state_dim=env.observation_spec["observation"].shape[-1])
@@ -119,6 +147,7 @@ def train(cfg: RunConfig, run_dir: str | Path) -> dict:
         total_frames=math.ceil(remaining / tc.frames_per_batch) * tc.frames_per_batch,
         init_random_frames=max(0, algo.init_random_frames - counters["frames"]),
         auto_register_policy_transforms=True,
+        postproc=store_executed_action if weight is not None else None,
     )
     log = MetricsLog(run_dir, cfg.logger.backend, append=cfg.resume)
     bar = None
@@ -136,9 +165,12 @@ def train(cfg: RunConfig, run_dir: str | Path) -> dict:
             env_time = time.perf_counter() - t_env
             frames = data.numel()
             counters["frames"] += frames
-            buffer.extend(data.reshape(-1).select(*REPLAY_KEYS))
+            buffer.extend(data.reshape(-1).select(*replay_keys))
             noise.step(frames)
+            if weight is not None:
+                weight.step(frames)
             window.add_episodes(data)
+            window.add_human(data)
             t_learn = time.perf_counter()
             updates = 0
             # after a resume without a saved buffer, refill it before learning again
@@ -169,8 +201,12 @@ def train(cfg: RunConfig, run_dir: str | Path) -> dict:
             if counters["frames"] >= counters["next_ckpt"] or out_of_time:
                 _checkpoint(cfg, run_dir, td3, noise, counters, env, buffer)
                 counters["next_ckpt"] = counters["frames"] + tc.checkpoint_every_frames
+            enough = tc.max_episodes and counters["episodes"] + window.episodes >= tc.max_episodes
             if out_of_time:
                 print(f"stopping: wall-clock budget of {tc.max_wall_minutes} min reached")
+            if enough:
+                print(f"stopping: {tc.max_episodes} episodes reached")
+            if out_of_time or enough:
                 break
             t_env = time.perf_counter()
         if window.frames:
@@ -229,6 +265,21 @@ class _Window:
         self.frames = self.updates = 0
         self.env_time = self.learn_time = 0.0
         self.episodes = 0
+        self.human_steps = self.active_steps = 0
+        self.effort = self.w_m_sum = 0.0
+
+    def add_human(self, data) -> None:
+        """Takeover rate (share of steps with the human active) and effort (mean stick
+        deflection (|v_h| + |omega_h|) / 2 in actor-space units over all steps)."""
+        if ("human", "active") not in data.keys(True):
+            return
+        active = data["human", "active"][..., 0]
+        a_h = data["human", "action"]
+        stick = ((a_h[..., 0] + 1.0) / 2.0 + a_h[..., 1].abs()) / 2.0
+        self.human_steps += active.numel()
+        self.active_steps += int(active.sum())
+        self.effort += float((stick * active).sum())
+        self.w_m_sum += float(data["w_m"].sum())
 
     def add_episodes(self, data) -> None:
         done = data["next", "done"][..., 0]
@@ -270,6 +321,10 @@ class _Window:
             "updates_per_s": self.updates / self.learn_time if self.learn_time else float("nan"),
             "eval_success_rate": self.eval_success,
         }
+        if self.human_steps:
+            row["takeover_rate"] = self.active_steps / self.human_steps
+            row["human_effort"] = self.effort / self.human_steps
+            row["w_m"] = self.w_m_sum / self.human_steps
         eval_success = self.eval_success
         self.reset()
         self.eval_success = eval_success

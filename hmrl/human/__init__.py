@@ -1,0 +1,38 @@
+"""H-MCDM: human operators, the fusion transform and the stagnation alert."""
+
+from hmrl.human.config import FusionConfig, HumanConfig, make_operator, make_weight
+from hmrl.human.operators import (
+    NullOperator,
+    Operator,
+    OperatorCommand,
+    SimulatedOperator,
+    SimulatedOperatorConfig,
+    cost_to_go,
+)
+from hmrl.human.transforms import (
+    HMCDM_KEYS,
+    HMCDMFusion,
+    HumanInput,
+    MachineWeight,
+    alert_detector,
+    store_executed_action,
+)
+
+__all__ = [
+    "HMCDM_KEYS",
+    "FusionConfig",
+    "HMCDMFusion",
+    "HumanConfig",
+    "HumanInput",
+    "MachineWeight",
+    "NullOperator",
+    "Operator",
+    "OperatorCommand",
+    "SimulatedOperator",
+    "SimulatedOperatorConfig",
+    "alert_detector",
+    "cost_to_go",
+    "make_operator",
+    "make_weight",
+    "store_executed_action",
+]

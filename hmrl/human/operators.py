@@ -1,0 +1,284 @@
+"""Human operators: one interface, a null operator and a simulated stand-in for a person.
+
+Every operator is asked once per control step, never blocks, and answers for all N robots with
+``a_h`` in physical units (v in [0, 1] m/s, omega in [-1, 1] rad/s: the paper's joystick
+ranges), an ``active`` flag (is the human intervening?) and optionally an LTP choice.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+import torch
+from tensordict import TensorDictBase
+
+from hmrl.geometry import wrap_angle
+
+__all__ = [
+    "NullOperator",
+    "Operator",
+    "OperatorCommand",
+    "SimulatedOperator",
+    "SimulatedOperatorConfig",
+    "cost_to_go",
+]
+
+
+@dataclass
+class OperatorCommand:
+    """``action`` [N, 2] physical (v m/s, omega rad/s); ``active`` [N] bool; ``ltp_choice``
+    [N] int64 (-1 = no choice)."""
+
+    action: torch.Tensor
+    active: torch.Tensor
+    ltp_choice: torch.Tensor
+
+
+class Operator(Protocol):
+    """What the human-input transform talks to."""
+
+    def bind(self, env) -> None:
+        """Attach to the base env (a :class:`~hmrl.envs.LidarNavEnv`)."""
+
+    def reset(self, robots: np.ndarray) -> None:
+        """Episodes (re)started for these robots."""
+
+    def command(self, tensordict: TensorDictBase, machine_action: torch.Tensor,
+                w_m: torch.Tensor) -> OperatorCommand:
+        """This step's answer, given the current observation and the machine's action
+        (actor space) and weight (both needed only by a compensating operator)."""
+
+
+class NullOperator:
+    """Nobody there: never active."""
+
+    def bind(self, env) -> None:
+        self.num_robots = env.num_robots
+
+    def reset(self, robots: np.ndarray) -> None:
+        pass
+
+    def command(self, tensordict, machine_action, w_m) -> OperatorCommand:
+        n = machine_action.shape[0]
+        return OperatorCommand(torch.zeros(n, 2), torch.zeros(n, dtype=torch.bool),
+                               torch.full((n,), -1, dtype=torch.int64))
+
+
+def cost_to_go(free: np.ndarray, goal_cell: tuple[int, int], resolution: float) -> np.ndarray:
+    """Shortest 8-connected path length (m) from every free cell to ``goal_cell``.
+
+    ``free`` is a boolean ``[H, W]`` grid; blocked and unreachable cells get ``inf``.
+    Computed by repeated vectorised relaxation (converges in about one pass per cell of the
+    longest path).
+    """
+    dist = np.full(free.shape, np.inf)
+    if not free[goal_cell]:
+        free = free.copy()
+        free[goal_cell] = True
+    dist[goal_cell] = 0.0
+    steps = [(-1, 0, 1.0), (1, 0, 1.0), (0, -1, 1.0), (0, 1, 1.0),
+             (-1, -1, math.sqrt(2)), (-1, 1, math.sqrt(2)), (1, -1, math.sqrt(2)),
+             (1, 1, math.sqrt(2))]
+    h, w = free.shape
+    while True:
+        best = dist.copy()
+        for dr, dc, cost in steps:
+            src = dist[max(0, -dr):h - max(0, dr), max(0, -dc):w - max(0, dc)]
+            dst = best[max(0, dr):h - max(0, -dr), max(0, dc):w - max(0, -dc)]
+            np.minimum(dst, src + cost * resolution, out=dst)
+        best[~free] = np.inf
+        if np.array_equal(best, dist):
+            return dist
+        dist = best
+
+
+@dataclass(frozen=True)
+class SimulatedOperatorConfig:
+    """A stand-in for a person: plans on a map, follows the plan, and is only human.
+
+    ``map``: ``true`` (privileged: the real obstacles) or ``sensor`` (only what the lidar has
+    shown so far; unknown space is assumed free). Human factors: ``reaction_steps`` of delay,
+    Gaussian ``command_noise`` on (v, omega), voluntary intervention bouts (start with
+    ``bout_probability`` per step, last ``bout_steps`` steps), an answer to the stagnation
+    alert with ``alert_response`` probability, and ``compensation``: ``none`` (drive as if
+    alone) or ``full`` (command ``(a_target - w_m a_m) / (1 - w_m)`` so that the blend is the
+    operator's target).
+    """
+
+    map: str = "true"
+    resolution: float = 0.1
+    inflation: float = 0.5
+    lookahead: float = 0.8
+    cruise_speed: float = 0.8
+    reaction_steps: int = 2
+    command_noise: float = 0.05
+    bout_probability: float = 0.02
+    bout_steps: tuple[int, int] = (20, 80)
+    alert_response: float = 0.8
+    compensation: str = "none"
+    replan_every: int = 10
+
+    def __post_init__(self) -> None:
+        if self.map not in ("true", "sensor"):
+            raise ValueError(f"operator map must be 'true' or 'sensor', got {self.map!r}")
+        if self.compensation not in ("none", "full"):
+            raise ValueError(f"compensation must be 'none' or 'full', got {self.compensation!r}")
+        for name in ("bout_probability", "alert_response"):
+            if not 0 <= getattr(self, name) <= 1:
+                raise ValueError(f"{name} must be in [0, 1]")
+        if self.reaction_steps < 0 or self.resolution <= 0 or self.lookahead <= 0:
+            raise ValueError("reaction_steps >= 0, resolution > 0 and lookahead > 0 required")
+        lo, hi = self.bout_steps
+        if not 1 <= lo <= hi:
+            raise ValueError(f"bout_steps must be (low, high) with 1 <= low <= high, "
+                             f"got {self.bout_steps}")
+
+
+class SimulatedOperator:
+    """Plan (cost-to-go on a grid), pure pursuit, and the human factors of the config."""
+
+    def __init__(self, config: SimulatedOperatorConfig | None = None, seed: int = 0) -> None:
+        self.config = config or SimulatedOperatorConfig()
+        self.rng = np.random.default_rng(seed)
+
+    # ---------------------------------------------------------------- lifecycle
+    def bind(self, env) -> None:
+        self.env = env
+        n = env.num_robots
+        self._fields: list[np.ndarray | None] = [None] * n
+        self._grids: list[tuple[np.ndarray, tuple[float, float]] | None] = [None] * n
+        self._bout = np.zeros(n, dtype=np.int64)
+        self._queue = np.zeros((n, self.config.reaction_steps + 1, 2))
+        self._since_plan = np.zeros(n, dtype=np.int64)
+
+    def reset(self, robots: np.ndarray) -> None:
+        for i in robots:
+            self._plan(int(i), fresh=True)
+        self._bout[robots] = 0
+        self._queue[robots] = 0.0
+
+    # ---------------------------------------------------------------- planning
+    def _grid_of(self, i: int, fresh: bool) -> tuple[np.ndarray, tuple[float, float]]:
+        """Boolean free grid and its origin (world frame) for robot i's arena."""
+        cfg = self.config
+        arena = self.env.scenarios[i].arena
+        xmin, ymin, xmax, ymax = arena.bounds
+        origin = (xmin, ymin)
+        w = int(math.ceil((xmax - xmin) / cfg.resolution))
+        h = int(math.ceil((ymax - ymin) / cfg.resolution))
+        if cfg.map == "true":
+            ys = ymin + (np.arange(h) + 0.5) * cfg.resolution
+            xs = xmin + (np.arange(w) + 0.5) * cfg.resolution
+            pts = np.stack(np.meshgrid(xs, ys), axis=-1)
+            return arena.clearance(pts) > cfg.inflation, origin
+        if fresh or self._grids[i] is None:
+            return np.ones((h, w), dtype=bool), origin  # unknown = free
+        return self._grids[i]
+
+    def _plan(self, i: int, fresh: bool = False) -> None:
+        free, origin = self._grid_of(i, fresh)
+        self._grids[i] = (free, origin)
+        goal = self.env._goal[i]
+        cell = self._cell(goal, origin, free.shape)
+        self._fields[i] = cost_to_go(free, cell, self.config.resolution)
+        self._since_plan[i] = 0
+
+    def _cell(self, xy, origin, shape) -> tuple[int, int]:
+        r = int((xy[1] - origin[1]) / self.config.resolution)
+        c = int((xy[0] - origin[0]) / self.config.resolution)
+        return min(max(r, 0), shape[0] - 1), min(max(c, 0), shape[1] - 1)
+
+    def _reveal(self, i: int, pose: np.ndarray, ranges: np.ndarray) -> bool:
+        """Mark lidar hits as obstacles (inflated) in the sensor map; True if anything new."""
+        free, origin = self._grids[i]
+        angles = pose[2] + self.env._beam_angles
+        hit = ranges < self.env.config.lidar.max_range - 1e-3
+        if not hit.any():
+            return False
+        pts = pose[:2] + ranges[hit, None] * np.stack((np.cos(angles[hit]),
+                                                       np.sin(angles[hit])), axis=-1)
+        k = int(math.ceil(self.config.inflation / self.config.resolution))
+        changed = False
+        for x, y in pts:
+            r, c = self._cell((x, y), origin, free.shape)
+            block = free[max(0, r - k):r + k + 1, max(0, c - k):c + k + 1]
+            if block.any():
+                block[:] = False
+                changed = True
+        return changed
+
+    def target_velocity(self, i: int, pose: np.ndarray) -> np.ndarray:
+        """Pure pursuit along the cost-to-go descent: (v m/s, omega rad/s) for robot i."""
+        cfg = self.config
+        field, (free, origin) = self._fields[i], self._grids[i]
+        r, c = self._cell(pose[:2], origin, free.shape)
+        n = max(1, int(cfg.lookahead / cfg.resolution))
+        for _ in range(n):  # walk downhill to the look-ahead point
+            best = (field[r, c], r, c)
+            for dr in (-1, 0, 1):
+                for dc in (-1, 0, 1):
+                    rr, cc = r + dr, c + dc
+                    if 0 <= rr < field.shape[0] and 0 <= cc < field.shape[1] \
+                            and field[rr, cc] < best[0]:
+                        best = (field[rr, cc], rr, cc)
+            if best[1:] == (r, c):
+                break
+            r, c = best[1:]
+        target = (origin[0] + (c + 0.5) * cfg.resolution, origin[1] + (r + 0.5) * cfg.resolution)
+        if not np.isfinite(field[r, c]) or (r, c) == self._cell(pose[:2], origin, free.shape):
+            target = tuple(self.env._goal[i])
+        alpha = float(wrap_angle(math.atan2(target[1] - pose[1], target[0] - pose[0]) - pose[2]))
+        w_max, v_max = self.env.config.robot.w_max, self.env.config.robot.v_max
+        if abs(alpha) > math.pi / 3:
+            return np.array([0.0, math.copysign(w_max, alpha)])
+        v = cfg.cruise_speed * max(0.3, math.cos(alpha))
+        omega = 2.0 * v * math.sin(alpha) / cfg.lookahead
+        return np.array([min(v, v_max), float(np.clip(omega, -w_max, w_max))])
+
+    # ---------------------------------------------------------------- the step
+    def command(self, tensordict, machine_action, w_m) -> OperatorCommand:
+        cfg, env = self.config, self.env
+        n = env.num_robots
+        pose = tensordict["pose"].double().numpy()
+        ranges = tensordict["lidar", "ranges"].double().numpy()
+        alert = tensordict.get(("human", "alert"), None)
+        alert = np.zeros(n, dtype=bool) if alert is None else alert.reshape(n).numpy()
+        target = np.zeros((n, 2))
+        for i in range(n):
+            if self._fields[i] is None:
+                self._plan(i, fresh=True)
+            if cfg.map == "sensor":
+                self._since_plan[i] += 1
+                if self._reveal(i, pose[i], ranges[i]) and \
+                        self._since_plan[i] >= cfg.replan_every:
+                    self._plan(i)
+            target[i] = self.target_velocity(i, pose[i])
+        # reaction delay: what is executed now was decided reaction_steps ago
+        self._queue[:, :-1] = self._queue[:, 1:]
+        self._queue[:, -1] = target
+        decided = self._queue[:, 0].copy()
+        decided += self.rng.normal(0.0, cfg.command_noise, decided.shape)
+        # attention: voluntary bouts, and answers to the stagnation alert
+        start = (self._bout == 0) & ((self.rng.random(n) < cfg.bout_probability)
+                                     | (alert & (self.rng.random(n) < cfg.alert_response)))
+        self._bout[start] = self.rng.integers(cfg.bout_steps[0], cfg.bout_steps[1] + 1,
+                                              int(start.sum()))
+        active = self._bout > 0
+        self._bout[active] -= 1
+        action = torch.from_numpy(decided).float()
+        if cfg.compensation == "full":
+            from hmrl.geometry import action_to_velocity, velocity_to_action
+
+            robot = env.config.robot
+            want = velocity_to_action(action, robot.v_max, robot.w_max)
+            w = w_m.reshape(n, 1).float()
+            comp = ((want - w * machine_action) / (1.0 - w).clamp(min=1e-3)).clamp(-1.0, 1.0)
+            action = action_to_velocity(comp, robot.v_max, robot.w_max)
+        robot = env.config.robot
+        action[:, 0].clamp_(0.0, robot.v_max)
+        action[:, 1].clamp_(-robot.w_max, robot.w_max)
+        return OperatorCommand(action, torch.from_numpy(active),
+                               torch.full((n,), -1, dtype=torch.int64))

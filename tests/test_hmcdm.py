@@ -1,0 +1,164 @@
+import math
+
+import numpy as np
+import pytest
+import torch
+from torchrl.collectors import Collector
+from torchrl.envs import Compose, TransformedEnv
+
+from hmrl.envs import LocalOptimumDetector, nav_observation
+from hmrl.fusion import adaptive_weight, fuse_actions, linear_weight
+from hmrl.geometry import action_to_velocity, unicycle_step
+from hmrl.human import (
+    HMCDM_KEYS,
+    HMCDMFusion,
+    HumanInput,
+    MachineWeight,
+    SimulatedOperator,
+    SimulatedOperatorConfig,
+    alert_detector,
+    cost_to_go,
+    store_executed_action,
+)
+from hmrl.policies import ConstantPolicy
+from hmrl.training import AlgoConfig, make_replay_buffer
+from hmrl.training.td3 import REPLAY_KEYS
+
+from .conftest import fixed_env, make_arena
+
+
+def test_fusion_hand_computed():
+    m = torch.tensor([[1.0, -1.0], [0.2, 0.4]])
+    h = torch.tensor([[-1.0, 1.0], [0.6, 0.0]])
+    out = fuse_actions(m, h, torch.tensor([[0.5], [0.25]]), torch.tensor([[True], [True]]))
+    torch.testing.assert_close(out, torch.tensor([[0.0, 0.0], [0.5, 0.1]]))
+    out = fuse_actions(m, h, torch.tensor(0.5), torch.tensor([[False], [True]]))
+    torch.testing.assert_close(out, torch.tensor([[1.0, -1.0], [0.4, 0.2]]))
+
+
+def test_weight_schedules():
+    assert linear_weight(0, 0.5, 0.9, 100) == 0.5
+    assert linear_weight(50, 0.5, 0.9, 100) == pytest.approx(0.7)
+    assert linear_weight(500, 0.5, 0.9, 100) == pytest.approx(0.9)
+    w = adaptive_weight(torch.tensor([[0.2], [1.25], [5.0]]), 0.3, 0.9, 0.5, 2.0)
+    torch.testing.assert_close(w, torch.tensor([[0.3], [0.6], [0.9]]))
+    with pytest.raises(ValueError, match="w_m"):
+        MachineWeight("constant", w_m=1.5)
+
+
+def test_cost_to_go_around_a_wall():
+    free = np.ones((5, 5), dtype=bool)
+    free[1:4, 2] = False  # a wall in the middle column, open at rows 0 and 4
+    d = cost_to_go(free, (2, 4), 1.0)
+    assert d[2, 4] == 0 and d[2, 3] == 1.0
+    assert np.isinf(d[2, 2])
+    # from (2, 0) around the wall: four diagonal moves via (1,1), (0,2), (1,3)
+    assert d[2, 0] == pytest.approx(4 * math.sqrt(2))
+    assert d[0, 2] == pytest.approx(2 * math.sqrt(2))
+
+
+def hmcdm_env(arena, operator, n=2, w=0.5):
+    weight = MachineWeight("constant", w)
+    base = fixed_env(arena, (-3.0, 0.0, 0.0), (3.0, 0.0), num_robots=n)
+    env = TransformedEnv(base, Compose(nav_observation(), LocalOptimumDetector(),
+                                       alert_detector(), HMCDMFusion(weight),
+                                       HumanInput(operator, weight)))
+    return env
+
+
+def test_buffer_stores_the_executed_fused_action():
+    arena = make_arena(cylinders=[(0.0, 0.0, 0.5)], half=6.0)
+    operator = SimulatedOperator(SimulatedOperatorConfig(map="true", bout_probability=0.3,
+                                                         bout_steps=(3, 6), reaction_steps=0,
+                                                         command_noise=0.0), seed=1)
+    env = hmcdm_env(arena, operator)
+    # the machine always says "full speed, hard left"; the first 40 frames are random
+    collector = Collector(env, ConstantPolicy((1.0, 1.0)), frames_per_batch=40,
+                          total_frames=80, init_random_frames=40,
+                          postproc=store_executed_action)
+    buffer = make_replay_buffer(AlgoConfig(buffer_size=1000, batch_size=8))
+    batches = []
+    for data in collector:
+        batches.append(data)
+        buffer.extend(data.reshape(-1).select(*REPLAY_KEYS, *HMCDM_KEYS))
+    collector.shutdown()
+    data = torch.cat(batches, dim=-1)
+    action, machine = data["action"], data["machine", "action"]
+    human, active = data["human", "action"], data["human", "active"]
+    # the stored action is the fusion where the human is active, a_m elsewhere
+    torch.testing.assert_close(action, torch.where(active, 0.5 * machine + 0.5 * human, machine))
+    assert active.any() and (~active).any()
+    assert not torch.allclose(action[active[..., 0]], machine[active[..., 0]])
+    # ... and it is what the robot executed: the pose moved by exactly that command
+    alive = ~data["next", "done"][..., 0]
+    pred = unicycle_step(data["pose"].double(), action_to_velocity(action.double(), 1.0, 1.0),
+                         0.1)
+    torch.testing.assert_close(pred[alive][..., :2].float(), data["next", "pose"][alive][..., :2],
+                               atol=1e-5, rtol=0)
+    # the initial random frames are fused too (a_m random there, not the constant policy)
+    first = data[:, :10]
+    assert not torch.allclose(first["machine", "action"], torch.tensor([1.0, 1.0]))
+    assert (first["human", "active"]).any()
+    # the buffer holds the same thing
+    assert len(buffer) == 80
+    stored = buffer.storage.get(slice(0, 80))
+    torch.testing.assert_close(stored["action"],
+                               torch.where(stored["human", "active"],
+                                           0.5 * stored["machine", "action"]
+                                           + 0.5 * stored["human", "action"],
+                                           stored["machine", "action"]))
+
+
+def test_simulated_operator_drives_around_an_obstacle_alone():
+    arena = make_arena(boxes=[(0.0, 0.0, 0.2, 1.5, 0.0)], half=6.0)
+    operator = SimulatedOperator(SimulatedOperatorConfig(map="true", reaction_steps=1,
+                                                         command_noise=0.0), seed=0)
+    weight = MachineWeight()
+    base = fixed_env(arena, (-3.0, 0.0, 0.0), (3.0, 0.0))
+    env = TransformedEnv(base, Compose(nav_observation(), LocalOptimumDetector(),
+                                       alert_detector(), HMCDMFusion(weight, "human_only"),
+                                       HumanInput(operator, weight)))
+    out = env.rollout(300, ConstantPolicy((-1.0, 0.0)), break_when_any_done=True)
+    assert bool(out["next", "info", "success"][0, -1]), out["next", "pose"][0, -1]
+    assert out["next", "human", "active"].all() if ("next", "human", "active") in \
+        out.keys(True) else True
+
+
+def test_sensor_map_operator_also_gets_there():
+    arena = make_arena(boxes=[(0.0, 0.0, 0.2, 1.5, 0.0)], half=6.0)
+    operator = SimulatedOperator(SimulatedOperatorConfig(map="sensor", reaction_steps=0,
+                                                         command_noise=0.0, replan_every=1),
+                                 seed=0)
+    weight = MachineWeight()
+    base = fixed_env(arena, (-3.0, 0.0, 0.0), (3.0, 0.0))
+    env = TransformedEnv(base, Compose(nav_observation(), LocalOptimumDetector(),
+                                       alert_detector(), HMCDMFusion(weight, "human_only"),
+                                       HumanInput(operator, weight)))
+    out = env.rollout(400, ConstantPolicy((-1.0, 0.0)), break_when_any_done=True)
+    assert bool(out["next", "info", "success"][0, -1])
+
+
+def test_full_compensation_makes_the_blend_the_operator_target():
+    arena = make_arena(cylinders=[(0.0, 2.0, 0.5)], half=6.0)
+    cfg = dict(map="true", bout_probability=1.0, bout_steps=(50, 50), reaction_steps=0,
+               command_noise=0.0)
+
+    def first_step(operator, machine):
+        env = hmcdm_env(arena, operator, n=1, w=0.5)
+        td = env.reset()
+        td["action"] = machine
+        return env.step(td)["next", "hmcdm"]
+
+    plain = first_step(SimulatedOperator(SimulatedOperatorConfig(**cfg), seed=0),
+                       torch.tensor([[0.0, 0.0]]))
+    target = plain["human_action"]  # what the operator wants executed, actor space
+    machine = target + torch.tensor([[0.1, -0.1]])
+    comp = first_step(SimulatedOperator(SimulatedOperatorConfig(**cfg, compensation="full"),
+                                        seed=0), machine)
+    # a_h = (target - w a_m) / (1 - w) = target - 0.1, so the blend is exactly the target
+    torch.testing.assert_close(comp["human_action"], target - torch.tensor([[0.1, -0.1]]),
+                               atol=1e-5, rtol=0)
+    torch.testing.assert_close(comp["action"], target, atol=1e-5, rtol=0)
+    # without compensation the same a_m would pull the blend off the target
+    uncompensated = 0.5 * machine + 0.5 * target
+    assert not torch.allclose(uncompensated, target)
