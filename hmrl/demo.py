@@ -40,7 +40,7 @@ def main(argv: list[str] | None = None) -> None:
     scenario = env.base_env.scenarios[0]
     png = render_episode(
         args.out / "episode.png", scenario.arena, poses, scenario.goal,
-        ranges=last["lidar", "ranges"].numpy(), beam_angles=env.base_env._beam_angles,
+        ranges=last["lidar", "ranges"].numpy(), beam_angles=env.base_env.beam_angles,
         title=f"GapFollowerPolicy, seed {args.seed}: {outcome} after {steps} steps",
     )
     print(f"episode seed={args.seed}: outcome={outcome} steps={steps} return={ret:.1f} "

@@ -298,6 +298,11 @@ class LidarNavEnv(EnvBase):
 
     # ------------------------------------------------------------------ extras
     @property
+    def beam_angles(self) -> np.ndarray:
+        """Beam directions (rad, robot frame), right to left, ``[B]``."""
+        return self._beam_angles.copy()
+
+    @property
     def step_count(self) -> np.ndarray:
         """Steps taken in the current episode, per robot ``[N]``."""
         return self._steps.copy()

@@ -147,6 +147,7 @@ class SimulatedOperator:
     # ---------------------------------------------------------------- lifecycle
     def bind(self, env) -> None:
         self.env = env
+        self._beam_angles = env.beam_angles
         n = env.num_robots
         self._fields: list[np.ndarray | None] = [None] * n
         self._grids: list[tuple[np.ndarray, tuple[float, float]] | None] = [None] * n
@@ -181,7 +182,7 @@ class SimulatedOperator:
     def _plan(self, i: int, fresh: bool = False) -> None:
         free, origin = self._grid_of(i, fresh)
         self._grids[i] = (free, origin)
-        goal = self.env._goal[i]
+        goal = np.asarray(self.env.scenarios[i].goal)
         cell = self._cell(goal, origin, free.shape)
         self._fields[i] = cost_to_go(free, cell, self.config.resolution)
         self._since_plan[i] = 0
@@ -194,7 +195,7 @@ class SimulatedOperator:
     def _reveal(self, i: int, pose: np.ndarray, ranges: np.ndarray) -> bool:
         """Mark lidar hits as obstacles (inflated) in the sensor map; True if anything new."""
         free, origin = self._grids[i]
-        angles = pose[2] + self.env._beam_angles
+        angles = pose[2] + self._beam_angles
         hit = ranges < self.env.config.lidar.max_range - 1e-3
         if not hit.any():
             return False
@@ -229,7 +230,7 @@ class SimulatedOperator:
             r, c = best[1:]
         target = (origin[0] + (c + 0.5) * cfg.resolution, origin[1] + (r + 0.5) * cfg.resolution)
         if not np.isfinite(field[r, c]) or (r, c) == self._cell(pose[:2], origin, free.shape):
-            target = tuple(self.env._goal[i])
+            target = tuple(np.asarray(self.env.scenarios[i].goal))
         alpha = float(wrap_angle(math.atan2(target[1] - pose[1], target[0] - pose[0]) - pose[2]))
         w_max, v_max = self.env.config.robot.w_max, self.env.config.robot.v_max
         if abs(alpha) > math.pi / 3:
