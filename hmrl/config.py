@@ -8,13 +8,23 @@ import typing
 from collections.abc import Mapping
 from typing import Any, TypeVar
 
-__all__ = ["ConfigError", "from_dict", "to_dict"]
+__all__ = ["ConfigError", "check_positive", "from_dict", "to_dict"]
 
 T = TypeVar("T")
 
 
 class ConfigError(ValueError):
     """An unknown option or a value of the wrong type in a config; the message names it."""
+
+
+def check_positive(section: str, obj, names: tuple[str, ...]) -> None:
+    """Raise ``ValueError`` naming ``section.name`` unless each field is a finite number > 0."""
+    import math
+
+    for name in names:
+        value = getattr(obj, name)
+        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+            raise ValueError(f"{section}.{name} must be a finite number > 0, got {value!r}")
 
 
 def from_dict(cls: type[T], data: Mapping[str, Any] | None, path: str = "") -> T:

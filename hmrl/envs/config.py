@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from hmrl.config import check_positive
 from hmrl.envs.scenarios import ScenarioConfig
 from hmrl.reward import RewardConfig
 
@@ -16,13 +17,6 @@ __all__ = [
     "RobotConfig",
     "TerminationConfig",
 ]
-
-
-def _check_positive(section: str, obj, names: tuple[str, ...]) -> None:
-    for name in names:
-        value = getattr(obj, name)
-        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-            raise ValueError(f"{section}.{name} must be a finite number > 0, got {value!r}")
 
 
 @dataclass(frozen=True)
@@ -40,7 +34,7 @@ class RobotConfig:
     latency_steps: int = 1
 
     def __post_init__(self) -> None:
-        _check_positive("robot", self, ("radius", "v_max", "w_max", "dt"))
+        check_positive("robot", self, ("radius", "v_max", "w_max", "dt"))
         if not isinstance(self.latency_steps, int) or self.latency_steps < 0:
             raise ValueError(f"robot.latency_steps must be an int >= 0, got {self.latency_steps!r}")
 
@@ -61,7 +55,7 @@ class LidarConfig:
     cylinder_segments: int = 32
 
     def __post_init__(self) -> None:
-        _check_positive("lidar", self, ("num_beams", "fov", "max_range", "num_sectors", "height"))
+        check_positive("lidar", self, ("num_beams", "fov", "max_range", "num_sectors", "height"))
         if self.fov > 2 * math.pi:
             raise ValueError(f"lidar.fov must be <= 2 pi rad, got {self.fov}")
         if self.num_beams % self.num_sectors:
@@ -101,7 +95,7 @@ class TerminationConfig:
     max_steps: int = 500
 
     def __post_init__(self) -> None:
-        _check_positive("termination", self, ("goal_radius", "collision_range", "max_steps"))
+        check_positive("termination", self, ("goal_radius", "collision_range", "max_steps"))
 
 
 @dataclass(frozen=True)
@@ -113,7 +107,7 @@ class LocalOptimumConfig:
     min_displacement: float = 0.2
 
     def __post_init__(self) -> None:
-        _check_positive("local_optimum", self, ("window", "min_displacement"))
+        check_positive("local_optimum", self, ("window", "min_displacement"))
 
 
 @dataclass(frozen=True)

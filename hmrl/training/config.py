@@ -4,17 +4,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from hmrl.config import check_positive
 from hmrl.envs.config import EnvConfig
 from hmrl.human.config import FusionConfig, HumanConfig
 
 __all__ = ["AlgoConfig", "EvalConfig", "LoggerConfig", "ModelConfig", "RunConfig", "TrainConfig"]
-
-
-def _positive(section: str, obj, names: tuple[str, ...]) -> None:
-    for name in names:
-        value = getattr(obj, name)
-        if not (isinstance(value, (int, float)) and value > 0):
-            raise ValueError(f"{section}.{name} must be > 0, got {value!r}")
 
 
 @dataclass(frozen=True)
@@ -69,7 +63,7 @@ class AlgoConfig:
     forced_turn_probability: float = 0.15
 
     def __post_init__(self) -> None:
-        _positive("algo", self, ("lr_actor", "lr_critic", "policy_delay", "batch_size",
+        check_positive("algo", self, ("lr_actor", "lr_critic", "policy_delay", "batch_size",
                                  "utd_ratio", "buffer_size", "sigma_anneal_frames", "tau"))
         if not 0 < self.gamma < 1:
             raise ValueError(f"algo.gamma must be in (0, 1), got {self.gamma}")
@@ -102,7 +96,7 @@ class TrainConfig:
     max_episodes: int = 0
 
     def __post_init__(self) -> None:
-        _positive("train", self, ("num_robots", "total_frames", "frames_per_batch",
+        check_positive("train", self, ("num_robots", "total_frames", "frames_per_batch",
                                   "log_every_frames", "checkpoint_every_frames",
                                   "torch_threads"))
         if self.frames_per_batch % self.num_robots:
@@ -129,7 +123,7 @@ class EvalConfig:
     with_human: bool = False
 
     def __post_init__(self) -> None:
-        _positive("eval", self, ("epochs", "episodes_per_epoch", "num_robots"))
+        check_positive("eval", self, ("epochs", "episodes_per_epoch", "num_robots"))
 
 
 @dataclass(frozen=True)
