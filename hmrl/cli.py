@@ -61,6 +61,10 @@ def _evaluate(run, out_dir: Path) -> None:
         from hmrl.policies import ConstantPolicy
 
         actor = ConstantPolicy((-1.0, 0.0))  # a_m is ignored: the operator drives
+    elif run.eval.scripted == "gap_follower":
+        from hmrl.policies import GapFollowerPolicy
+
+        actor = GapFollowerPolicy()
     elif not run.eval.checkpoint:
         sys.exit("hmrl-eval: set eval.checkpoint=<actor.pt or checkpoints/last.pt>")
     else:
@@ -71,7 +75,8 @@ def _evaluate(run, out_dir: Path) -> None:
                       fusion=run.fusion if with_human else None, human=run.human)
     target = Path(run.eval.out_dir) if run.eval.out_dir else out_dir
     result.write(target)
-    print(json.dumps({"checkpoint": run.eval.checkpoint, **result.summary}))
+    policy = run.eval.scripted or run.eval.checkpoint or "operator alone"
+    print(json.dumps({"policy": policy, **result.summary}))
 
 
 def train_main() -> None:

@@ -5,3 +5,4 @@ num_robots: 25
 checkpoint: null
 out_dir: null
 with_human: false
+scripted: null      # or gap_follower: the scripted reference controller

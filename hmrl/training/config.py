@@ -113,7 +113,9 @@ class EvalConfig:
     """The paper's protocol: ``epochs`` x ``episodes_per_epoch`` (paper: 100 x 50).
 
     ``with_human``: the run's operator and fusion take part (H-MCDM policies are evaluated
-    alone by default, as in the paper; ``human_only`` always uses the operator)."""
+    alone by default, as in the paper; ``human_only`` always uses the operator).
+    ``scripted: gap_follower`` evaluates the scripted reference controller instead of a
+    checkpoint."""
 
     epochs: int = 20
     episodes_per_epoch: int = 50
@@ -121,9 +123,12 @@ class EvalConfig:
     checkpoint: str | None = None
     out_dir: str | None = None
     with_human: bool = False
+    scripted: str | None = None
 
     def __post_init__(self) -> None:
         check_positive("eval", self, ("epochs", "episodes_per_epoch", "num_robots"))
+        if self.scripted not in (None, "gap_follower"):
+            raise ValueError(f"eval.scripted must be null or gap_follower, got {self.scripted!r}")
 
 
 @dataclass(frozen=True)
