@@ -116,3 +116,28 @@ def test_human_only_evaluation_uses_the_operator():
     assert result.summary["takeover_rate"] == 1.0
     # a machine that never moves, overridden by the operator: the robots go places
     assert all(ep["path_length"] > 1.0 for ep in result.episodes)
+
+
+def test_console_scripts_train_and_evaluate(tmp_path):
+    import subprocess
+    import sys
+
+    bin_dir = Path(sys.executable).parent
+    run_dir = tmp_path / "run"
+    env = {"RL_WARNINGS": "0", "PATH": str(bin_dir)}
+    out = subprocess.run([str(bin_dir / "hmrl-train"), *TINY, f"hydra.run.dir={run_dir}"],
+                         capture_output=True, text=True, env=env, timeout=120, cwd=tmp_path)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert json.loads(out.stdout.strip().splitlines()[-1])["frames"] == 400
+    out = subprocess.run([str(bin_dir / "hmrl-eval"), f"eval.checkpoint={run_dir}/actor.pt",
+                          "eval.epochs=1", "eval.episodes_per_epoch=3", "eval.num_robots=3",
+                          f"eval.out_dir={tmp_path / 'eval'}", "logger.progress_bar=false",
+                          f"hydra.run.dir={tmp_path / 'hydra'}"],
+                         capture_output=True, text=True, env=env, timeout=120, cwd=tmp_path)
+    assert out.returncode == 0, out.stderr[-2000:]
+    summary = json.loads((tmp_path / "eval" / "summary.json").read_text())
+    assert summary["episodes"] == 3
+    bad = subprocess.run([str(bin_dir / "hmrl-train"), "algo.tau=2",
+                          f"hydra.run.dir={tmp_path / 'bad'}"], capture_output=True,
+                         text=True, env=env, timeout=120, cwd=tmp_path)
+    assert bad.returncode != 0 and "algo.tau" in bad.stderr
