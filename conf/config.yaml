@@ -24,5 +24,8 @@ hydra:
   sweep:
     dir: multirun/${now:%Y-%m-%d_%H-%M-%S}
     subdir: ${name}_seed${seed}
+  # every invocation (first run, resumes) keeps its own record of config and overrides
+  output_subdir: .hydra/${now:%Y%m%d-%H%M%S}
   job:
+    name: hmrl
     chdir: false
