@@ -9,3 +9,5 @@ eval_episodes: 0
 checkpoint_every_frames: 200
 save_buffer: false
 torch_threads: 1
+max_episodes: 0            # > 0: stop after this many episodes (Model-100ep, Model-500ep)
+min_start_goal_distance: null   # m; if set, replaces the env's for training episodes only

@@ -81,7 +81,10 @@ class AlgoConfig:
 
 @dataclass(frozen=True)
 class TrainConfig:
-    """Budget and cadence, in env frames (one frame = one robot step)."""
+    """Budget and cadence, in env frames (one frame = one robot step).
+
+    ``min_start_goal_distance`` (m), if set, replaces the env's for the *training* episodes
+    only (nearer goals give early successes); evaluation always uses the env config."""
 
     num_robots: int = 16
     total_frames: int = 300_000
@@ -94,6 +97,7 @@ class TrainConfig:
     save_buffer: bool = False
     torch_threads: int = 1
     max_episodes: int = 0
+    min_start_goal_distance: float | None = None
 
     def __post_init__(self) -> None:
         check_positive("train", self, ("num_robots", "total_frames", "frames_per_batch",
@@ -102,6 +106,8 @@ class TrainConfig:
         if self.frames_per_batch % self.num_robots:
             raise ValueError(f"train.frames_per_batch={self.frames_per_batch} must be a "
                              f"multiple of train.num_robots={self.num_robots}")
+        if self.min_start_goal_distance is not None and self.min_start_goal_distance < 0:
+            raise ValueError("train.min_start_goal_distance must be >= 0 m")
         if min(self.eval_every_frames, self.eval_episodes, self.max_wall_minutes,
                self.max_episodes) < 0:
             raise ValueError("train.eval_every_frames, eval_episodes, max_wall_minutes and "

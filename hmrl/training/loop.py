@@ -4,6 +4,7 @@ periodic evaluation and checkpoints. One loop for every experiment; they differ 
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import math
 import time
@@ -80,7 +81,11 @@ def _make_train_env(cfg: RunConfig):
     """The standard env stack, the H-MCDM transforms when fusion is on, and episode returns.
 
     Returns the env and the w_m schedule (None without fusion)."""
-    env = make_env(cfg.train.num_robots, cfg.env, seed=cfg.seed)
+    env_config = cfg.env
+    if cfg.train.min_start_goal_distance is not None:
+        env_config = dataclasses.replace(env_config, scenario=dataclasses.replace(
+            env_config.scenario, min_start_goal_distance=cfg.train.min_start_goal_distance))
+    env = make_env(cfg.train.num_robots, env_config, seed=cfg.seed)
     weight = None
     if cfg.fusion.mode != "none":
         weight = add_human_transforms(env, cfg.fusion, cfg.human, cfg.seed)
