@@ -162,3 +162,17 @@ def test_full_compensation_makes_the_blend_the_operator_target():
     # without compensation the same a_m would pull the blend off the target
     uncompensated = 0.5 * machine + 0.5 * target
     assert not torch.allclose(uncompensated, target)
+
+
+def test_dilate_is_a_square_max_filter():
+    from hmrl.human.operators import dilate
+
+    mask = np.zeros((6, 7), dtype=bool)
+    mask[2, 3] = True
+    mask[5, 0] = True
+    out = dilate(mask, 1)
+    expected = np.zeros_like(mask)
+    expected[1:4, 2:5] = True
+    expected[4:6, 0:2] = True
+    np.testing.assert_array_equal(out, expected)
+    np.testing.assert_array_equal(dilate(mask, 0), mask)

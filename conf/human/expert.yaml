@@ -3,7 +3,7 @@
 operator: simulated
 simulated:
   map: sensor
-  resolution: 0.1
+  resolution: 0.2          # planning grid (m); the sensor map replans on it
   inflation: 0.5
   lookahead: 0.8
   cruise_speed: 0.8
@@ -13,4 +13,4 @@ simulated:
   bout_steps: [20, 80]
   alert_response: 0.8
   compensation: none
-  replan_every: 10
+  replan_every: 20

@@ -4,3 +4,4 @@ defaults:
   - _self_
 simulated:
   map: "true"
+  resolution: 0.1          # planned once per episode

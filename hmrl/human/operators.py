@@ -95,6 +95,17 @@ def cost_to_go(free: np.ndarray, goal_cell: tuple[int, int], resolution: float) 
         dist = best
 
 
+def dilate(mask: np.ndarray, k: int) -> np.ndarray:
+    """True where any cell of the ``(2k + 1)^2`` square around it is True (prefix sums)."""
+    if k <= 0:
+        return mask.copy()
+    h, w = mask.shape
+    s = 2 * k + 1
+    c = np.pad(np.pad(mask.astype(np.int32), k).cumsum(0).cumsum(1), ((1, 0), (1, 0)))
+    total = c[s:s + h, s:s + w] - c[:h, s:s + w] - c[s:s + h, :w] + c[:h, :w]
+    return total > 0
+
+
 @dataclass(frozen=True)
 class SimulatedOperatorConfig:
     """A stand-in for a person: plans on a map, follows the plan, and is only human.
@@ -151,6 +162,7 @@ class SimulatedOperator:
         n = env.num_robots
         self._fields: list[np.ndarray | None] = [None] * n
         self._grids: list[tuple[np.ndarray, tuple[float, float]] | None] = [None] * n
+        self._hits: list[np.ndarray | None] = [None] * n  # raw lidar hits (sensor map)
         self._bout = np.zeros(n, dtype=np.int64)
         self._queue = np.zeros((n, self.config.reaction_steps + 1, 2))
         self._since_plan = np.zeros(n, dtype=np.int64)
@@ -163,7 +175,7 @@ class SimulatedOperator:
 
     # ---------------------------------------------------------------- planning
     def _grid_of(self, i: int, fresh: bool) -> tuple[np.ndarray, tuple[float, float]]:
-        """Boolean free grid and its origin (world frame) for robot i's arena."""
+        """Boolean free grid (obstacles inflated) and its origin (world frame) for robot i."""
         cfg = self.config
         arena = self.env.scenarios[i].arena
         xmin, ymin, xmax, ymax = arena.bounds
@@ -175,9 +187,10 @@ class SimulatedOperator:
             xs = xmin + (np.arange(w) + 0.5) * cfg.resolution
             pts = np.stack(np.meshgrid(xs, ys), axis=-1)
             return arena.clearance(pts) > cfg.inflation, origin
-        if fresh or self._grids[i] is None:
-            return np.ones((h, w), dtype=bool), origin  # unknown = free
-        return self._grids[i]
+        if fresh or self._hits[i] is None:
+            self._hits[i] = np.zeros((h, w), dtype=bool)  # nothing seen yet: all free
+        k = int(math.ceil(cfg.inflation / cfg.resolution))
+        return ~dilate(self._hits[i], k), origin
 
     def _plan(self, i: int, fresh: bool = False) -> None:
         free, origin = self._grid_of(i, fresh)
@@ -193,23 +206,21 @@ class SimulatedOperator:
         return min(max(r, 0), shape[0] - 1), min(max(c, 0), shape[1] - 1)
 
     def _reveal(self, i: int, pose: np.ndarray, ranges: np.ndarray) -> bool:
-        """Mark lidar hits as obstacles (inflated) in the sensor map; True if anything new."""
-        free, origin = self._grids[i]
-        angles = pose[2] + self._beam_angles
+        """Record lidar hits in the sensor map; True if a cell not seen before was hit."""
+        hits = self._hits[i]
+        _, origin = self._grids[i]
         hit = ranges < self.env.config.lidar.max_range - 1e-3
         if not hit.any():
             return False
-        pts = pose[:2] + ranges[hit, None] * np.stack((np.cos(angles[hit]),
-                                                       np.sin(angles[hit])), axis=-1)
-        k = int(math.ceil(self.config.inflation / self.config.resolution))
-        changed = False
-        for x, y in pts:
-            r, c = self._cell((x, y), origin, free.shape)
-            block = free[max(0, r - k):r + k + 1, max(0, c - k):c + k + 1]
-            if block.any():
-                block[:] = False
-                changed = True
-        return changed
+        angles = pose[2] + self._beam_angles[hit]
+        x = pose[0] + ranges[hit] * np.cos(angles)
+        y = pose[1] + ranges[hit] * np.sin(angles)
+        res = self.config.resolution
+        rows = np.clip(((y - origin[1]) / res).astype(int), 0, hits.shape[0] - 1)
+        cols = np.clip(((x - origin[0]) / res).astype(int), 0, hits.shape[1] - 1)
+        new = not hits[rows, cols].all()
+        hits[rows, cols] = True
+        return new
 
     def target_velocity(self, i: int, pose: np.ndarray) -> np.ndarray:
         """Pure pursuit along the cost-to-go descent: (v m/s, omega rad/s) for robot i."""
