@@ -1,6 +1,13 @@
 """H-MCDM: human operators, the fusion transform and the stagnation alert."""
 
 from hmrl.human.config import FusionConfig, HumanConfig, make_operator, make_weight
+from hmrl.human.devices import (
+    GamepadMapping,
+    GamepadOperator,
+    KeyboardOperator,
+    RecordingOperator,
+    ReplayOperator,
+)
 from hmrl.human.operators import (
     NullOperator,
     Operator,
@@ -21,13 +28,18 @@ from hmrl.human.transforms import (
 __all__ = [
     "HMCDM_KEYS",
     "FusionConfig",
+    "GamepadMapping",
+    "GamepadOperator",
     "HMCDMFusion",
     "HumanConfig",
     "HumanInput",
+    "KeyboardOperator",
     "MachineWeight",
     "NullOperator",
     "Operator",
     "OperatorCommand",
+    "RecordingOperator",
+    "ReplayOperator",
     "SimulatedOperator",
     "SimulatedOperatorConfig",
     "alert_detector",
