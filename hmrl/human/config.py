@@ -34,16 +34,29 @@ class FusionConfig:
             raise ValueError("fusion.alert_window must be >= 1")
 
 
+OPERATORS = ("none", "simulated", "gamepad", "keyboard", "replay")
+
+
 @dataclass(frozen=True)
 class HumanConfig:
-    """``operator``: ``none`` or ``simulated`` (with its ``simulated`` settings)."""
+    """``operator``: ``none``, ``simulated`` (with its ``simulated`` settings), ``gamepad``
+    (pygame joystick ``gamepad_index``, optional ``gamepad_mapping`` YAML), ``keyboard`` or
+    ``replay`` (``replay_file``). ``record_file``: write every step of the session there.
+    ``robot``: which robot of the batch a real or replayed person steers."""
 
     operator: str = "none"
     simulated: SimulatedOperatorConfig = field(default_factory=SimulatedOperatorConfig)
+    gamepad_index: int = 0
+    gamepad_mapping: str | None = None
+    replay_file: str | None = None
+    record_file: str | None = None
+    robot: int = 0
 
     def __post_init__(self) -> None:
-        if self.operator not in ("none", "simulated"):
-            raise ValueError(f"human.operator must be none or simulated, got {self.operator!r}")
+        if self.operator not in OPERATORS:
+            raise ValueError(f"human.operator must be one of {OPERATORS}, got {self.operator!r}")
+        if self.operator == "replay" and not self.replay_file:
+            raise ValueError("human.operator=replay needs human.replay_file")
 
 
 def make_weight(fusion: FusionConfig):
@@ -54,6 +67,20 @@ def make_weight(fusion: FusionConfig):
 
 
 def make_operator(human: HumanConfig, seed: int):
+    from hmrl.human import devices
+
     if human.operator == "simulated":
-        return SimulatedOperator(human.simulated, seed=seed)
-    return NullOperator()
+        operator = SimulatedOperator(human.simulated, seed=seed)
+    elif human.operator == "gamepad":
+        mapping = (devices.GamepadMapping.from_file(human.gamepad_mapping)
+                   if human.gamepad_mapping else None)
+        operator = devices.GamepadOperator(human.gamepad_index, mapping, robot=human.robot)
+    elif human.operator == "keyboard":
+        operator = devices.KeyboardOperator(robot=human.robot)
+    elif human.operator == "replay":
+        operator = devices.ReplayOperator(human.replay_file)
+    else:
+        operator = NullOperator()
+    if human.record_file:
+        operator = devices.RecordingOperator(operator, human.record_file)
+    return operator
