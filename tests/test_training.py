@@ -63,10 +63,11 @@ def test_every_experiment_composes(experiment):
     assert cfg.name == experiment
 
 
-@pytest.mark.parametrize("group", ["model", "train", "eval", "logger", "algo"])
+@pytest.mark.parametrize("group", ["model", "train", "eval", "logger", "algo", "fusion", "human"])
 def test_every_group_option_composes(group):
     for option in sorted(p.stem for p in (CONF / group).glob("*.yaml")):
-        compose_run(f"{group}={option}")
+        extra = ["human=expert"] if group == "fusion" and option != "none" else []
+        compose_run(f"{group}={option}", *extra)
 
 
 @pytest.mark.parametrize("override, match", [
