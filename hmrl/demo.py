@@ -1,8 +1,10 @@
-"""The main job until trained policies exist: a scripted rollout in the default arena.
+"""The main job: one episode in the standard arena as a PNG, and outcome rates.
 
-``python -m hmrl.demo [--seed 0] [--out demo_out]`` rolls out :class:`GapFollowerPolicy` for one
-episode in the standard procedural arena, writes a top-down PNG of it and prints a one-line
-summary; then runs a batch of episodes to report the scripted policy's outcome rates.
+``python -m hmrl.demo [--seed 0] [--out demo_out] [--policy PATH|scripted]`` rolls out the
+committed Basic-DRL policy (``policies/basic_drl_seed0.pt``; the scripted
+:class:`GapFollowerPolicy` if it is missing or with ``--policy scripted``) for one episode of
+the evaluation scenarios, writes a top-down PNG of it and prints a one-line summary, then the
+outcome rates of the policy and of the scripted controller over a short batch of episodes.
 """
 
 from __future__ import annotations
@@ -13,6 +15,8 @@ from pathlib import Path
 import numpy as np
 import torch
 
+DEFAULT_POLICY = Path(__file__).resolve().parents[1] / "policies" / "basic_drl_seed0.pt"
+
 
 def main(argv: list[str] | None = None) -> None:
     from hmrl.envs import make_env
@@ -22,12 +26,25 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description="hmrl demo: scripted rollout + PNG")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--out", type=Path, default=Path("demo_out"))
-    parser.add_argument("--episodes", type=int, default=32,
-                        help="episodes for the outcome summary (batched over 16 robots)")
+    parser.add_argument("--episodes", type=int, default=50,
+                        help="evaluation episodes for the outcome summary")
+    parser.add_argument("--policy", default=str(DEFAULT_POLICY),
+                        help="a policy file (actor.pt) or 'scripted'")
     args = parser.parse_args(argv)
 
-    policy = GapFollowerPolicy()
-    env = make_env(1, seed=args.seed)
+    policies = {"GapFollowerPolicy": GapFollowerPolicy()}
+    name = "GapFollowerPolicy"
+    if args.policy != "scripted" and Path(args.policy).is_file():
+        from hmrl.training.policy import load_actor
+
+        name = Path(args.policy).name
+        policies = {name: load_actor(args.policy), **policies}
+    policy = policies[name]
+    from hmrl.envs import ProceduralArena
+    from hmrl.evaluation import EvaluationScenarios
+
+    env = make_env(1, seed=args.seed,
+                   scenario_source=EvaluationScenarios(ProceduralArena(), args.seed))
     with torch.no_grad():
         rollout = env.rollout(env.base_env.config.termination.max_steps, policy,
                               break_when_any_done=True)
@@ -41,32 +58,20 @@ def main(argv: list[str] | None = None) -> None:
     png = render_episode(
         args.out / "episode.png", scenario.arena, poses, scenario.goal,
         ranges=last["lidar", "ranges"].numpy(), beam_angles=env.base_env.beam_angles,
-        title=f"GapFollowerPolicy, seed {args.seed}: {outcome} after {steps} steps",
+        title=f"{name}, evaluation scenario {args.seed}: {outcome} after {steps} steps",
     )
-    print(f"episode seed={args.seed}: outcome={outcome} steps={steps} return={ret:.1f} "
+    print(f"episode {args.seed} ({name}): outcome={outcome} steps={steps} return={ret:.1f} "
           f"path={path_length:.2f} m -> {png}")
     env.close()
 
-    counts = _batch_outcomes(policy, args.episodes, args.seed)
-    total = sum(counts.values())
-    rates = ", ".join(f"{k} {100 * v / total:.1f}%" for k, v in counts.items())
-    print(f"GapFollowerPolicy over {total} episodes (seed {args.seed}, 16 robots): {rates}")
+    from hmrl.evaluation import evaluate
 
-
-def _batch_outcomes(policy, episodes: int, seed: int) -> dict[str, int]:
-    from hmrl.envs import make_env
-
-    env = make_env(16, seed=seed + 1)
-    counts = {"success": 0, "collision": 0, "timeout": 0}
-    td = env.reset()
-    with torch.no_grad():
-        while sum(counts.values()) < episodes:
-            td = policy(td)
-            out, td = env.step_and_maybe_reset(td)
-            for k in counts:
-                counts[k] += int(out["next", "info", k].sum())
-    env.close()
-    return counts
+    for label, candidate in policies.items():
+        s = evaluate(candidate, epochs=1, episodes_per_epoch=args.episodes,
+                     num_robots=min(25, args.episodes), seed=args.seed).summary
+        print(f"{label:>22} over {s['episodes']} evaluation episodes: success "
+              f"{100 * s['success_rate']:.1f}%, collision {100 * s['collision_rate']:.1f}%, "
+              f"timeout {100 * s['timeout_rate']:.1f}%, local optima {s['local_optimum_episodes']}")
 
 
 if __name__ == "__main__":

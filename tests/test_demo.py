@@ -5,10 +5,10 @@ from hmrl.demo import main
 
 
 def test_demo_writes_png_and_summary(tmp_path, capsys):
-    main(["--seed", "0", "--out", str(tmp_path), "--episodes", "4"])
+    main(["--seed", "0", "--out", str(tmp_path), "--episodes", "4", "--policy", "scripted"])
     out = capsys.readouterr().out.strip().splitlines()
-    assert out[0].startswith("episode seed=0: outcome=")
-    assert "GapFollowerPolicy over" in out[1]
+    assert out[0].startswith("episode 0 (GapFollowerPolicy): outcome=")
+    assert "GapFollowerPolicy over 4 evaluation episodes: success" in out[1]
     image = Image.open(tmp_path / "episode.png")
     assert image.size[0] > 300 and image.size[1] > 300
     # obstacles (grey 0.25), path (tab:blue) and goal (tab:red) are drawn
