@@ -1,7 +1,7 @@
 """The main job: one episode in the standard arena as a PNG, and outcome rates.
 
 ``python -m hmrl.demo [--seed 0] [--out demo_out] [--policy PATH|scripted]`` rolls out the
-committed Basic-DRL policy (``policies/basic_drl_seed0.pt``; the scripted
+committed Basic-DRL policy (``docs/results/basic_drl_seed0/actor.pt``; the scripted
 :class:`GapFollowerPolicy` if it is missing or with ``--policy scripted``) for one episode of
 the evaluation scenarios, writes a top-down PNG of it and prints a one-line summary, then the
 outcome rates of the policy and of the scripted controller over a short batch of episodes.
@@ -15,7 +15,8 @@ from pathlib import Path
 import numpy as np
 import torch
 
-DEFAULT_POLICY = Path(__file__).resolve().parents[1] / "policies" / "basic_drl_seed0.pt"
+DEFAULT_POLICY = (Path(__file__).resolve().parents[1] / "docs" / "results" / "basic_drl_seed0"
+                  / "actor.pt")
 
 
 def main(argv: list[str] | None = None) -> None:
