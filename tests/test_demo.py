@@ -16,3 +16,15 @@ def test_demo_writes_png_and_summary(tmp_path, capsys):
     for colour, min_pixels in (((64, 64, 64), 2000), ((31, 119, 180), 50), ((214, 39, 40), 20)):
         close = (np.abs(rgb - colour).sum(-1) < 12).sum()
         assert close >= min_pixels, (colour, close)
+
+
+def test_demo_runs_the_committed_policy(tmp_path, capsys):
+    from hmrl.demo import DEFAULT_POLICY
+
+    assert DEFAULT_POLICY.is_file(), "the committed Basic-DRL policy is missing"
+    main(["--seed", "1", "--out", str(tmp_path), "--episodes", "5"])
+    out = capsys.readouterr().out.strip().splitlines()
+    assert out[0].startswith("episode 1 (actor.pt): outcome=")
+    assert "actor.pt over 5 evaluation episodes" in out[1]
+    assert "GapFollowerPolicy over 5 evaluation episodes" in out[2]
+    assert (tmp_path / "episode.png").is_file()
