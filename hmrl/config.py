@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 import types
 import typing
 from collections.abc import Mapping
@@ -19,8 +20,6 @@ class ConfigError(ValueError):
 
 def check_positive(section: str, obj, names: tuple[str, ...]) -> None:
     """Raise ``ValueError`` naming ``section.name`` unless each field is a finite number > 0."""
-    import math
-
     for name in names:
         value = getattr(obj, name)
         if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):

@@ -110,7 +110,7 @@ def evaluate(
     env = make_env(num_robots, env_config, seed=seed, scenario_source=scenarios)
     with_human = fusion is not None and fusion.mode != "none"
     if with_human:
-        from hmrl.training.loop import add_human_transforms
+        from hmrl.human import add_human_transforms
 
         add_human_transforms(env, fusion, human, seed)
     base = env.base_env

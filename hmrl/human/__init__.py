@@ -1,6 +1,12 @@
 """H-MCDM: human operators, the fusion transform and the stagnation alert."""
 
-from hmrl.human.config import FusionConfig, HumanConfig, make_operator, make_weight
+from hmrl.human.config import (
+    FusionConfig,
+    HumanConfig,
+    add_human_transforms,
+    make_operator,
+    make_weight,
+)
 from hmrl.human.devices import (
     GamepadMapping,
     GamepadOperator,
@@ -42,6 +48,7 @@ __all__ = [
     "ReplayOperator",
     "SimulatedOperator",
     "SimulatedOperatorConfig",
+    "add_human_transforms",
     "alert_detector",
     "cost_to_go",
     "make_operator",

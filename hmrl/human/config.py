@@ -6,7 +6,13 @@ from dataclasses import dataclass, field
 
 from hmrl.human.operators import NullOperator, SimulatedOperator, SimulatedOperatorConfig
 
-__all__ = ["FusionConfig", "HumanConfig", "make_operator", "make_weight"]
+__all__ = [
+    "FusionConfig",
+    "HumanConfig",
+    "add_human_transforms",
+    "make_operator",
+    "make_weight",
+]
 
 
 @dataclass(frozen=True)
@@ -84,3 +90,16 @@ def make_operator(human: HumanConfig, seed: int):
     if human.record_file:
         operator = devices.RecordingOperator(operator, human.record_file)
     return operator
+
+
+def add_human_transforms(env, fusion: FusionConfig, human: HumanConfig, seed: int):
+    """Append the alert, fusion and human-input transforms to a ``TransformedEnv`` (in the
+    order their inverse path needs); returns the shared w_m schedule."""
+    from hmrl.human.transforms import HMCDMFusion, HumanInput, alert_detector
+
+    weight = make_weight(fusion)
+    env.append_transform(alert_detector(fusion.alert_window))
+    env.append_transform(HMCDMFusion(weight, "human_only" if fusion.mode == "human_only"
+                                     else "fuse"))
+    env.append_transform(HumanInput(make_operator(human, seed), weight))
+    return weight

@@ -18,15 +18,7 @@ from torchrl.envs import RewardSum
 from hmrl.config import to_dict
 from hmrl.envs import make_env
 from hmrl.evaluation import evaluate
-from hmrl.human import (
-    HMCDM_KEYS,
-    HMCDMFusion,
-    HumanInput,
-    alert_detector,
-    make_operator,
-    make_weight,
-    store_executed_action,
-)
+from hmrl.human import HMCDM_KEYS, add_human_transforms, store_executed_action
 from hmrl.training.checkpoint import load_checkpoint, rng_state, save_checkpoint, set_rng_state
 from hmrl.training.config import RunConfig
 from hmrl.training.td3 import (
@@ -91,17 +83,6 @@ def _make_train_env(cfg: RunConfig):
         weight = add_human_transforms(env, cfg.fusion, cfg.human, cfg.seed)
     env.append_transform(RewardSum())
     return env, weight
-
-
-def add_human_transforms(env, fusion, human, seed: int):
-    """Append alert, fusion and human-input transforms (in the order their inverse path
-    needs); returns the shared w_m schedule."""
-    weight = make_weight(fusion)
-    env.append_transform(alert_detector(fusion.alert_window))
-    env.append_transform(HMCDMFusion(weight, "human_only" if fusion.mode == "human_only"
-                                     else "fuse"))
-    env.append_transform(HumanInput(make_operator(human, seed), weight))
-    return weight
 
 
 def train(cfg: RunConfig, run_dir: str | Path) -> dict:
