@@ -96,7 +96,10 @@ def cost_to_go(free: np.ndarray, goal_cell: tuple[int, int], resolution: float) 
 
 
 def dilate(mask: np.ndarray, k: int) -> np.ndarray:
-    """True where any cell of the ``(2k + 1)^2`` square around it is True (prefix sums)."""
+    """True where any cell of the ``(2k + 1)^2`` square around it is True (prefix sums).
+
+    A square (not a disc) on purpose: it inflates corners more, which keeps the pure-pursuit
+    chord clear of them."""
     if k <= 0:
         return mask.copy()
     h, w = mask.shape
@@ -166,6 +169,7 @@ class SimulatedOperator:
         self._bout = np.zeros(n, dtype=np.int64)
         self._queue = np.zeros((n, self.config.reaction_steps + 1, 2))
         self._since_plan = np.zeros(n, dtype=np.int64)
+        self._stale = np.zeros(n, dtype=bool)
 
     def reset(self, robots: np.ndarray) -> None:
         for i in robots:
@@ -199,6 +203,7 @@ class SimulatedOperator:
         cell = self._cell(goal, origin, free.shape)
         self._fields[i] = cost_to_go(free, cell, self.config.resolution)
         self._since_plan[i] = 0
+        self._stale[i] = False
 
     def _cell(self, xy, origin, shape) -> tuple[int, int]:
         r = int((xy[1] - origin[1]) / self.config.resolution)
@@ -263,9 +268,10 @@ class SimulatedOperator:
             if self._fields[i] is None:
                 self._plan(i, fresh=True)
             if cfg.map == "sensor":
+                # newly seen obstacles make the plan stale; replan at most every few steps
                 self._since_plan[i] += 1
-                if self._reveal(i, pose[i], ranges[i]) and \
-                        self._since_plan[i] >= cfg.replan_every:
+                self._stale[i] |= self._reveal(i, pose[i], ranges[i])
+                if self._stale[i] and self._since_plan[i] >= cfg.replan_every:
                     self._plan(i)
             target[i] = self.target_velocity(i, pose[i])
         # reaction delay: what is executed now was decided reaction_steps ago
