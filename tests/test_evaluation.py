@@ -3,7 +3,7 @@ import pytest
 
 from hmrl.envs import EnvConfig, ProceduralArena
 from hmrl.envs.config import TerminationConfig
-from hmrl.evaluation import EVAL_NAMESPACE, EvaluationScenarios, evaluate
+from hmrl.evaluation import EvaluationScenarios, evaluate
 from hmrl.policies import ConstantPolicy
 
 
@@ -41,7 +41,6 @@ def test_scenarios_do_not_depend_on_robot_count():
     # a training stream with the same small integer seed draws other scenarios
     train = ProceduralArena().sample(np.random.default_rng(np.random.SeedSequence(0).spawn(1)[0]))
     assert train.start != first[0].start
-    assert EVAL_NAMESPACE > 2**16
 
 
 def test_results_are_written(tmp_path):

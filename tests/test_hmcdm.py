@@ -120,8 +120,7 @@ def test_simulated_operator_drives_around_an_obstacle_alone():
                                        HumanInput(operator, weight)))
     out = env.rollout(300, ConstantPolicy((-1.0, 0.0)), break_when_any_done=True)
     assert bool(out["next", "info", "success"][0, -1]), out["next", "pose"][0, -1]
-    assert out["next", "human", "active"].all() if ("next", "human", "active") in \
-        out.keys(True) else True
+    assert out["next", "hmcdm", "human_active"].all()  # human_only: the human always drives
 
 
 def test_sensor_map_operator_also_gets_there():

@@ -74,7 +74,7 @@ class _MeshLists:
     """Reusable Python lists for ``createCollisionShape(GEOM_MESH, ...)``.
 
     pybullet 3.2.x keeps a reference to the vertex and index lists it is given (and to every
-    inner vertex list) and never releases them: passing fresh lists per episode leaks ~45 kB
+    inner vertex list) and never releases them: passing fresh lists per episode leaks ~330 objects
     per arena and slows the garbage collector down as the leaked lists pile up. Refilling the
     same list objects in place (one set per mesh size) leaks nothing; pybullet copies the
     values when it builds the mesh.
