@@ -112,7 +112,8 @@ def test_buffer_stores_the_executed_fused_action():
 def test_simulated_operator_drives_around_an_obstacle_alone():
     arena = make_arena(boxes=[(0.0, 0.0, 0.2, 1.5, 0.0)], half=6.0)
     operator = SimulatedOperator(SimulatedOperatorConfig(map="true", reaction_steps=1,
-                                                         command_noise=0.0), seed=0)
+                                                         command_noise=0.0), seed=0,
+                                 full_time=True)
     weight = MachineWeight()
     base = fixed_env(arena, (-3.0, 0.0, 0.0), (3.0, 0.0))
     env = TransformedEnv(base, Compose(nav_observation(), LocalOptimumDetector(),
@@ -127,7 +128,7 @@ def test_sensor_map_operator_also_gets_there():
     arena = make_arena(boxes=[(0.0, 0.0, 0.2, 1.5, 0.0)], half=6.0)
     operator = SimulatedOperator(SimulatedOperatorConfig(map="sensor", reaction_steps=0,
                                                          command_noise=0.0, replan_every=1),
-                                 seed=0)
+                                 seed=0, full_time=True)
     weight = MachineWeight()
     base = fixed_env(arena, (-3.0, 0.0, 0.0), (3.0, 0.0))
     env = TransformedEnv(base, Compose(nav_observation(), LocalOptimumDetector(),

@@ -4,7 +4,7 @@ operator: simulated
 simulated:
   map: sensor
   resolution: 0.2          # planning grid (m); the sensor map replans on it
-  inflation: 0.5
+  inflation: 0.3
   lookahead: 0.8
   cruise_speed: 0.8
   reaction_steps: 2
@@ -14,3 +14,7 @@ simulated:
   alert_response: 0.8
   compensation: none
   replan_every: 20
+  safety_distance: 0.7     # m: slows and steers away when the front cone is closer (0 = off)
+  stop_distance: 0.45      # m: full stop in front of an obstacle
+  clearance_cost: 4.0      # paths keep away from walls: up to 5x cost per metre near them
+  comfort_distance: 1.0    # m

@@ -72,11 +72,13 @@ def make_weight(fusion: FusionConfig):
                          fusion.near, fusion.far)
 
 
-def make_operator(human: HumanConfig, seed: int):
+def make_operator(human: HumanConfig, seed: int, full_time: bool = False):
+    """The configured operator; ``full_time``: a simulated one drives every step (Human
+    strategy) instead of in voluntary bouts."""
     from hmrl.human import devices
 
     if human.operator == "simulated":
-        operator = SimulatedOperator(human.simulated, seed=seed)
+        operator = SimulatedOperator(human.simulated, seed=seed, full_time=full_time)
     elif human.operator == "gamepad":
         mapping = (devices.GamepadMapping.from_file(human.gamepad_mapping)
                    if human.gamepad_mapping else None)
@@ -98,8 +100,8 @@ def add_human_transforms(env, fusion: FusionConfig, human: HumanConfig, seed: in
     from hmrl.human.transforms import HMCDMFusion, HumanInput, alert_detector
 
     weight = make_weight(fusion)
+    alone = fusion.mode == "human_only"
     env.append_transform(alert_detector(fusion.alert_window))
-    env.append_transform(HMCDMFusion(weight, "human_only" if fusion.mode == "human_only"
-                                     else "fuse"))
-    env.append_transform(HumanInput(make_operator(human, seed), weight))
+    env.append_transform(HMCDMFusion(weight, "human_only" if alone else "fuse"))
+    env.append_transform(HumanInput(make_operator(human, seed, full_time=alone), weight))
     return weight

@@ -67,12 +67,14 @@ class NullOperator:
                                torch.full((n,), -1, dtype=torch.int64))
 
 
-def cost_to_go(free: np.ndarray, goal_cell: tuple[int, int], resolution: float) -> np.ndarray:
-    """Shortest 8-connected path length (m) from every free cell to ``goal_cell``.
+def cost_to_go(free: np.ndarray, goal_cell: tuple[int, int], resolution: float,
+               cell_cost: np.ndarray | None = None) -> np.ndarray:
+    """Shortest 8-connected path cost from every free cell to ``goal_cell``.
 
-    ``free`` is a boolean ``[H, W]`` grid; blocked and unreachable cells get ``inf``.
-    Computed by repeated vectorised relaxation (converges in about one pass per cell of the
-    longest path).
+    ``free`` is a boolean ``[H, W]`` grid; blocked and unreachable cells get ``inf``. Without
+    ``cell_cost`` the cost is the path length (m); with it (``[H, W]``, >= 1, per metre), a
+    move costs its length times the mean of the two cells' costs. Computed by repeated
+    vectorised relaxation (converges in about one pass per cell of the longest path).
     """
     dist = np.full(free.shape, np.inf)
     if not free[goal_cell]:
@@ -83,16 +85,47 @@ def cost_to_go(free: np.ndarray, goal_cell: tuple[int, int], resolution: float) 
              (-1, -1, math.sqrt(2)), (-1, 1, math.sqrt(2)), (1, -1, math.sqrt(2)),
              (1, 1, math.sqrt(2))]
     h, w = free.shape
+    weights = []
+    for dr, dc, length in steps:
+        if cell_cost is None:
+            weights.append(length * resolution)
+        else:
+            a = cell_cost[max(0, -dr):h - max(0, dr), max(0, -dc):w - max(0, dc)]
+            b = cell_cost[max(0, dr):h - max(0, -dr), max(0, dc):w - max(0, -dc)]
+            weights.append(length * resolution * 0.5 * (a + b))
     while True:
         best = dist.copy()
-        for dr, dc, cost in steps:
+        for (dr, dc, _), weight in zip(steps, weights, strict=True):
             src = dist[max(0, -dr):h - max(0, dr), max(0, -dc):w - max(0, dc)]
             dst = best[max(0, dr):h - max(0, -dr), max(0, dc):w - max(0, -dc)]
-            np.minimum(dst, src + cost * resolution, out=dst)
+            np.minimum(dst, src + weight, out=dst)
         best[~free] = np.inf
         if np.array_equal(best, dist):
             return dist
         dist = best
+
+
+def _nearest_finite(field: np.ndarray, r: int, c: int, k: int) -> tuple[int, int]:
+    """The finite cell of ``field`` closest to (r, c) within ``k`` cells; (r, c) if none."""
+    r0, r1 = max(0, r - k), min(field.shape[0], r + k + 1)
+    c0, c1 = max(0, c - k), min(field.shape[1], c + k + 1)
+    rows, cols = np.mgrid[r0:r1, c0:c1]
+    gap = np.where(np.isfinite(field[r0:r1, c0:c1]), np.hypot(rows - r, cols - c), np.inf)
+    if not np.isfinite(gap).any():
+        return r, c
+    j = int(np.argmin(gap))
+    return int(rows.flat[j]), int(cols.flat[j])
+
+
+def obstacle_distance(occupied: np.ndarray, resolution: float, up_to: float) -> np.ndarray:
+    """Approximate distance (m, Chebyshev rings) from every cell to the nearest occupied
+    one, saturated at ``up_to``."""
+    out = np.full(occupied.shape, float(up_to))
+    out[occupied] = 0.0
+    for k in range(1, int(math.ceil(up_to / resolution)) + 1):
+        ring = dilate(occupied, k) & (out == up_to)
+        out[ring] = min(k * resolution, up_to)
+    return out
 
 
 def dilate(mask: np.ndarray, k: int) -> np.ndarray:
@@ -119,7 +152,12 @@ class SimulatedOperatorConfig:
     ``bout_probability`` per step, last ``bout_steps`` steps), an answer to the stagnation
     alert with ``alert_response`` probability, and ``compensation``: ``none`` (drive as if
     alone) or ``full`` (command ``(a_target - w_m a_m) / (1 - w_m)`` so that the blend is the
-    operator's target).
+    operator's target). ``safety_distance`` > 0 adds what a person watching the scan does
+    anyway: slow down when the front cone (+-45 deg) is closer than it (full stop at
+    ``stop_distance``) and steer away from the nearest return within it (m, robot frame).
+    ``clearance_cost`` > 0 makes paths keep their distance: a cell closer to an obstacle than
+    ``comfort_distance`` (m) costs up to ``1 + clearance_cost`` per metre (people do not
+    brush walls; shortest paths do).
     """
 
     map: str = "true"
@@ -134,6 +172,10 @@ class SimulatedOperatorConfig:
     alert_response: float = 0.8
     compensation: str = "none"
     replan_every: int = 10
+    safety_distance: float = 0.0
+    stop_distance: float = 0.45
+    clearance_cost: float = 0.0
+    comfort_distance: float = 1.0
 
     def __post_init__(self) -> None:
         if self.map not in ("true", "sensor"):
@@ -145,6 +187,10 @@ class SimulatedOperatorConfig:
                 raise ValueError(f"{name} must be in [0, 1]")
         if self.reaction_steps < 0 or self.resolution <= 0 or self.lookahead <= 0:
             raise ValueError("reaction_steps >= 0, resolution > 0 and lookahead > 0 required")
+        if self.safety_distance < 0 or (self.safety_distance > 0
+                                        and not 0 < self.stop_distance < self.safety_distance):
+            raise ValueError("safety_distance >= 0, and 0 < stop_distance < safety_distance "
+                             f"when it is on; got {self.safety_distance}, {self.stop_distance}")
         lo, hi = self.bout_steps
         if not 1 <= lo <= hi:
             raise ValueError(f"bout_steps must be (low, high) with 1 <= low <= high, "
@@ -152,11 +198,19 @@ class SimulatedOperatorConfig:
 
 
 class SimulatedOperator:
-    """Plan (cost-to-go on a grid), pure pursuit, and the human factors of the config."""
+    """Plan (cost-to-go on a grid), pure pursuit, and the human factors of the config.
 
-    def __init__(self, config: SimulatedOperatorConfig | None = None, seed: int = 0) -> None:
+    ``full_time``: the operator drives every step (the Human strategy) instead of in bouts.
+    A bout starts with ``reaction_steps`` of perception before the first command takes
+    effect; plans and commands are computed only for robots in a bout (the sensor map is
+    updated every step: the operator watches the screen all the time).
+    """
+
+    def __init__(self, config: SimulatedOperatorConfig | None = None, seed: int = 0,
+                 full_time: bool = False) -> None:
         self.config = config or SimulatedOperatorConfig()
         self.rng = np.random.default_rng(seed)
+        self.full_time = full_time
 
     # ---------------------------------------------------------------- lifecycle
     def bind(self, env) -> None:
@@ -166,42 +220,61 @@ class SimulatedOperator:
         self._fields: list[np.ndarray | None] = [None] * n
         self._grids: list[tuple[np.ndarray, tuple[float, float]] | None] = [None] * n
         self._hits: list[np.ndarray | None] = [None] * n  # raw lidar hits (sensor map)
-        self._bout = np.zeros(n, dtype=np.int64)
+        self._bout = np.zeros(n, dtype=np.int64)  # steps left in the current bout
+        self._elapsed = np.zeros(n, dtype=np.int64)  # steps since the bout started
         self._queue = np.zeros((n, self.config.reaction_steps + 1, 2))
         self._since_plan = np.zeros(n, dtype=np.int64)
         self._stale = np.zeros(n, dtype=bool)
 
     def reset(self, robots: np.ndarray) -> None:
+        """New episodes: forget the plan (made when the operator first engages) and, for the
+        sensor map, everything seen."""
         for i in robots:
-            self._plan(int(i), fresh=True)
+            self._fields[int(i)] = None
+            if self.config.map == "sensor":
+                self._grids[int(i)] = self._grid_of(int(i), fresh=True)
         self._bout[robots] = 0
+        self._elapsed[robots] = 0
         self._queue[robots] = 0.0
 
     # ---------------------------------------------------------------- planning
     def _grid_of(self, i: int, fresh: bool) -> tuple[np.ndarray, tuple[float, float]]:
         """Boolean free grid (obstacles inflated) and its origin (world frame) for robot i."""
+        clearance, origin = self._clearance_of(i, fresh)
+        return clearance > self.config.inflation, origin
+
+    def _clearance_of(self, i: int, fresh: bool) -> tuple[np.ndarray, tuple[float, float]]:
+        """Distance (m) from each cell to the nearest obstacle on the operator's map,
+        saturated at ``comfort_distance``, and the grid's origin (world frame)."""
         cfg = self.config
         arena = self.env.scenarios[i].arena
         xmin, ymin, xmax, ymax = arena.bounds
         origin = (xmin, ymin)
         w = int(math.ceil((xmax - xmin) / cfg.resolution))
         h = int(math.ceil((ymax - ymin) / cfg.resolution))
+        up_to = max(cfg.comfort_distance, cfg.inflation + cfg.resolution)
         if cfg.map == "true":
             ys = ymin + (np.arange(h) + 0.5) * cfg.resolution
             xs = xmin + (np.arange(w) + 0.5) * cfg.resolution
             pts = np.stack(np.meshgrid(xs, ys), axis=-1)
-            return arena.clearance(pts) > cfg.inflation, origin
+            return np.minimum(arena.clearance(pts), up_to), origin
         if fresh or self._hits[i] is None:
             self._hits[i] = np.zeros((h, w), dtype=bool)  # nothing seen yet: all free
-        k = int(math.ceil(cfg.inflation / cfg.resolution))
-        return ~dilate(self._hits[i], k), origin
+        return obstacle_distance(self._hits[i], cfg.resolution, up_to), origin
 
     def _plan(self, i: int, fresh: bool = False) -> None:
-        free, origin = self._grid_of(i, fresh)
+        cfg = self.config
+        clearance, origin = self._clearance_of(i, fresh)
+        free = clearance > cfg.inflation
         self._grids[i] = (free, origin)
+        cost = None
+        if cfg.clearance_cost > 0 and cfg.comfort_distance > cfg.inflation:
+            closeness = np.clip((cfg.comfort_distance - clearance)
+                                / (cfg.comfort_distance - cfg.inflation), 0.0, 1.0)
+            cost = 1.0 + cfg.clearance_cost * closeness
         goal = np.asarray(self.env.scenarios[i].goal)
         cell = self._cell(goal, origin, free.shape)
-        self._fields[i] = cost_to_go(free, cell, self.config.resolution)
+        self._fields[i] = cost_to_go(free, cell, cfg.resolution, cost)
         self._since_plan[i] = 0
         self._stale[i] = False
 
@@ -227,11 +300,39 @@ class SimulatedOperator:
         hits[rows, cols] = True
         return new
 
-    def target_velocity(self, i: int, pose: np.ndarray) -> np.ndarray:
-        """Pure pursuit along the cost-to-go descent: (v m/s, omega rad/s) for robot i."""
+    def target_velocity(self, i: int, pose: np.ndarray,
+                        ranges: np.ndarray | None = None) -> np.ndarray:
+        """Pure pursuit along the cost-to-go descent, then the safety layer on ``ranges``
+        (lidar, m): (v m/s, omega rad/s) for robot i."""
+        v, omega = self._pursuit(i, pose)
+        if ranges is not None and self.config.safety_distance > 0:
+            v, omega = self._keep_clear(v, omega, ranges)
+        robot = self.env.config.robot
+        return np.array([min(max(v, 0.0), robot.v_max), float(np.clip(omega, -robot.w_max,
+                                                                      robot.w_max))])
+
+    def _keep_clear(self, v: float, omega: float, ranges: np.ndarray) -> tuple[float, float]:
+        """Slow down for, and turn away from, returns in the front cone (robot frame)."""
+        cfg = self.config
+        front = np.abs(self._beam_angles) <= math.pi / 4
+        k = int(np.argmin(np.where(front, ranges, np.inf)))
+        nearest, bearing = float(ranges[k]), float(self._beam_angles[k])
+        if nearest >= cfg.safety_distance:
+            return v, omega
+        closeness = (cfg.safety_distance - nearest) / (cfg.safety_distance - cfg.stop_distance)
+        v *= max(0.0, 1.0 - closeness)
+        # steer away from the nearest return; dead ahead: keep the plan's turn direction
+        away = -math.copysign(1.0, bearing) if abs(bearing) > 0.05 else math.copysign(1.0, omega)
+        omega = omega + away * self.env.config.robot.w_max * min(1.0, closeness)
+        return v, omega
+
+    def _pursuit(self, i: int, pose: np.ndarray) -> tuple[float, float]:
         cfg = self.config
         field, (free, origin) = self._fields[i], self._grids[i]
         r, c = self._cell(pose[:2], origin, free.shape)
+        if not np.isfinite(field[r, c]):
+            # inside an inflated obstacle: head for the best free cell close by first
+            r, c = _nearest_finite(field, r, c, int(math.ceil(1.0 / cfg.resolution)))
         n = max(1, int(cfg.lookahead / cfg.resolution))
         for _ in range(n):  # walk downhill to the look-ahead point
             best = (field[r, c], r, c)
@@ -245,15 +346,14 @@ class SimulatedOperator:
                 break
             r, c = best[1:]
         target = (origin[0] + (c + 0.5) * cfg.resolution, origin[1] + (r + 0.5) * cfg.resolution)
-        if not np.isfinite(field[r, c]) or (r, c) == self._cell(pose[:2], origin, free.shape):
-            target = tuple(np.asarray(self.env.scenarios[i].goal))
+        if not np.isfinite(field[r, c]) or (
+                (r, c) == self._cell(pose[:2], origin, free.shape) and field[r, c] == 0):
+            target = tuple(np.asarray(self.env.scenarios[i].goal))  # at the goal, or lost
         alpha = float(wrap_angle(math.atan2(target[1] - pose[1], target[0] - pose[0]) - pose[2]))
-        w_max, v_max = self.env.config.robot.w_max, self.env.config.robot.v_max
         if abs(alpha) > math.pi / 3:
-            return np.array([0.0, math.copysign(w_max, alpha)])
+            return 0.0, math.copysign(self.env.config.robot.w_max, alpha)
         v = cfg.cruise_speed * max(0.3, math.cos(alpha))
-        omega = 2.0 * v * math.sin(alpha) / cfg.lookahead
-        return np.array([min(v, v_max), float(np.clip(omega, -w_max, w_max))])
+        return v, 2.0 * v * math.sin(alpha) / cfg.lookahead
 
     # ---------------------------------------------------------------- the step
     def command(self, tensordict, machine_action, w_m) -> OperatorCommand:
@@ -263,29 +363,38 @@ class SimulatedOperator:
         ranges = tensordict["lidar", "ranges"].double().numpy()
         alert = tensordict.get(("human", "alert"), None)
         alert = np.zeros(n, dtype=bool) if alert is None else alert.reshape(n).numpy()
-        target = np.zeros((n, 2))
+        # attention: voluntary bouts, and answers to the stagnation alert
+        if self.full_time:
+            self._bout[:] = np.maximum(self._bout, 1)
+        else:
+            start = (self._bout == 0) & ((self.rng.random(n) < cfg.bout_probability)
+                                         | (alert & (self.rng.random(n) < cfg.alert_response)))
+            self._bout[start] = cfg.reaction_steps + self.rng.integers(
+                cfg.bout_steps[0], cfg.bout_steps[1] + 1, int(start.sum()))
+            self._elapsed[start] = 0
+        engaged = self._bout > 0
         for i in range(n):
-            if self._fields[i] is None:
-                self._plan(i, fresh=True)
             if cfg.map == "sensor":
+                if self._hits[i] is None:  # never reset (driven without the env's reset)
+                    self.reset(np.array([i]))
                 # newly seen obstacles make the plan stale; replan at most every few steps
                 self._since_plan[i] += 1
                 self._stale[i] |= self._reveal(i, pose[i], ranges[i])
-                if self._stale[i] and self._since_plan[i] >= cfg.replan_every:
-                    self._plan(i)
-            target[i] = self.target_velocity(i, pose[i])
+            if engaged[i] and (self._fields[i] is None or (
+                    self._stale[i] and self._since_plan[i] >= cfg.replan_every)):
+                self._plan(i)
         # reaction delay: what is executed now was decided reaction_steps ago
         self._queue[:, :-1] = self._queue[:, 1:]
-        self._queue[:, -1] = target
+        self._queue[:, -1] = 0.0
+        for i in np.flatnonzero(engaged):
+            self._queue[i, -1] = self.target_velocity(i, pose[i], ranges[i])
         decided = self._queue[:, 0].copy()
         decided += self.rng.normal(0.0, cfg.command_noise, decided.shape)
-        # attention: voluntary bouts, and answers to the stagnation alert
-        start = (self._bout == 0) & ((self.rng.random(n) < cfg.bout_probability)
-                                     | (alert & (self.rng.random(n) < cfg.alert_response)))
-        self._bout[start] = self.rng.integers(cfg.bout_steps[0], cfg.bout_steps[1] + 1,
-                                              int(start.sum()))
-        active = self._bout > 0
-        self._bout[active] -= 1
+        # a bout's first reaction_steps are perception only (full time: from the start)
+        active = engaged & ((self._elapsed >= cfg.reaction_steps) | self.full_time)
+        self._elapsed[engaged] += 1
+        if not self.full_time:
+            self._bout[engaged] -= 1
         action = torch.from_numpy(decided).float()
         if cfg.compensation == "full":
             from hmrl.geometry import action_to_velocity, velocity_to_action
