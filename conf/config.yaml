@@ -10,13 +10,12 @@ defaults:
   - logger: csv
   - fusion: none
   - human: none
+  - ltp: none
   - experiment: basic_drl
 
 name: ???            # set by the experiment
 seed: 0
 resume: false        # true: continue the run in hydra.run.dir from its last checkpoint
-# LTP (local target points) gets its group with its issue; until then only "none".
-ltp: none
 
 hydra:
   run:

@@ -72,7 +72,7 @@ def _evaluate(run, out_dir: Path) -> None:
     with_human = human_only or run.eval.with_human
     result = evaluate(actor, run.env, run.eval.epochs, run.eval.episodes_per_epoch,
                       run.eval.num_robots, seed=run.seed, progress=run.logger.progress_bar,
-                      fusion=run.fusion if with_human else None, human=run.human)
+                      fusion=run.fusion if with_human else None, human=run.human, ltp=run.ltp)
     target = Path(run.eval.out_dir) if run.eval.out_dir else out_dir
     result.write(target)
     policy = run.eval.scripted or run.eval.checkpoint or "operator alone"

@@ -68,8 +68,9 @@ class EvaluationResult:
             "local_optimum_episodes": sum(ep["stuck"] for ep in self.episodes),
             "average_return": statistics.fmean(ep["return"] for ep in self.episodes),
             "average_steps": statistics.fmean(ep["steps"] for ep in self.episodes),
-            **({"takeover_rate": statistics.fmean(ep["takeover_rate"] for ep in self.episodes)}
-               if self.episodes and "takeover_rate" in self.episodes[0] else {}),
+            **{key: statistics.fmean(ep[key] for ep in self.episodes)
+               for key in ("takeover_rate", "ltp_share", "ltp_human_share", "ltp_presses")
+               if self.episodes and key in self.episodes[0]},
         }
 
     def write(self, out_dir: str | Path) -> Path:
@@ -94,6 +95,7 @@ def evaluate(
     progress: bool = False,
     fusion=None,
     human=None,
+    ltp=None,
 ) -> EvaluationResult:
     """Run ``epochs x episodes_per_epoch`` evaluation episodes of ``policy``.
 
@@ -101,7 +103,10 @@ def evaluate(
     ``"action"``; it runs under ``ExplorationType.DETERMINISTIC``. ``seed`` seeds only the env
     noise (and the operator); the scenarios are fixed by their index. With ``fusion`` (a
     :class:`~hmrl.human.FusionConfig` whose mode is not ``none``) and ``human``, a human
-    operator takes part as in training; episodes then also report the takeover rate.
+    operator takes part as in training; episodes then also report the takeover rate. With
+    ``ltp`` (an enabled :class:`~hmrl.ltp.LTPConfig`) local target points replace the goal the
+    policy sees; episodes then report the share of steps an LTP drove and, with a human, the
+    number of LTP choices the human made and the share of steps one was in force.
     """
     env_config = env_config or EnvConfig()
     total = epochs * episodes_per_epoch
@@ -113,6 +118,11 @@ def evaluate(
         from hmrl.human import add_human_transforms
 
         add_human_transforms(env, fusion, human, seed)
+    with_ltp = ltp is not None and ltp.enabled
+    if with_ltp:
+        from hmrl.ltp import add_ltp
+
+        add_ltp(env, ltp)
     base = env.base_env
     rows: dict[int, dict] = {}
     ret = np.zeros(num_robots)
@@ -120,6 +130,9 @@ def evaluate(
     stuck = np.zeros(num_robots, dtype=bool)
     steps = np.zeros(num_robots, dtype=np.int64)
     active = np.zeros(num_robots, dtype=np.int64)
+    ltp_steps = np.zeros(num_robots, dtype=np.int64)  # an LTP drove
+    ltp_human = np.zeros(num_robots, dtype=np.int64)  # a human LTP choice was in force
+    ltp_presses = np.zeros(num_robots, dtype=np.int64)
     bar = None
     if progress:
         from tqdm import tqdm
@@ -139,6 +152,10 @@ def evaluate(
             steps += 1
             if with_human:
                 active += nxt["hmcdm", "human_active"][:, 0].numpy()
+            if with_ltp:
+                ltp_steps += nxt["ltp", "engaged"][:, 0].numpy()
+                ltp_human += nxt["ltp", "human"][:, 0].numpy()
+                ltp_presses += nxt["ltp", "pressed"][:, 0].numpy()
             done = nxt["done"][:, 0].numpy()
             for i in np.flatnonzero(done):
                 j = index[i]
@@ -150,12 +167,16 @@ def evaluate(
                                "path_length": round(float(path[i]), 4)}
                     if with_human:
                         rows[j]["takeover_rate"] = round(float(active[i] / steps[i]), 4)
+                    if with_ltp:
+                        rows[j]["ltp_share"] = round(float(ltp_steps[i] / steps[i]), 4)
+                        rows[j]["ltp_human_share"] = round(float(ltp_human[i] / steps[i]), 4)
+                        rows[j]["ltp_presses"] = int(ltp_presses[i])
                     if bar is not None:
                         bar.update(1)
                 ret[i] = path[i] = 0.0
                 stuck[i] = False
-                steps[i] = 0
-                active[i] = 0
+                steps[i] = active[i] = 0
+                ltp_steps[i] = ltp_human[i] = ltp_presses[i] = 0
     if bar is not None:
         bar.close()
     env.close()

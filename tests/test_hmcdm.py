@@ -176,3 +176,55 @@ def test_dilate_is_a_square_max_filter():
     expected[4:6, 0:2] = True
     np.testing.assert_array_equal(out, expected)
     np.testing.assert_array_equal(dilate(mask, 0), mask)
+
+
+def test_cost_to_go_with_cell_costs_by_hand():
+    free = np.ones((1, 3), dtype=bool)
+    d = cost_to_go(free, (0, 0), 1.0, cell_cost=np.array([[1.0, 3.0, 1.0]]))
+    # a move costs its length times the mean of the two cells' costs
+    np.testing.assert_allclose(d, [[0.0, 2.0, 4.0]])
+
+
+def test_obstacle_distance_rings():
+    from hmrl.human.operators import obstacle_distance
+
+    occupied = np.zeros((1, 6), dtype=bool)
+    occupied[0, 0] = True
+    np.testing.assert_allclose(obstacle_distance(occupied, 0.2, 0.7),
+                               [[0.0, 0.2, 0.4, 0.6, 0.7, 0.7]])
+
+
+def test_safety_layer_slows_and_turns_away_by_hand():
+    base = fixed_env(make_arena(half=6.0), (0.0, 0.0, 0.0), (3.0, 0.0))
+    operator = SimulatedOperator(SimulatedOperatorConfig(safety_distance=0.7, stop_distance=0.45))
+    operator.bind(base)
+    ranges = np.full(base.beam_angles.shape, 10.0)
+    k = int(np.argmin(np.abs(base.beam_angles - 0.3)))  # a return 0.5 m away, to the left
+    ranges[k] = 0.5
+    v, omega = operator._keep_clear(0.8, 0.0, ranges)
+    closeness = (0.7 - 0.5) / (0.7 - 0.45)
+    assert v == pytest.approx(0.8 * (1 - closeness))
+    assert omega == pytest.approx(-1.0 * closeness)  # w_max 1 rad/s, away = to the right
+    # nothing inside the safety distance: the plan's command is untouched
+    assert operator._keep_clear(0.8, 0.1, np.full_like(ranges, 5.0)) == (0.8, 0.1)
+
+
+def test_bouts_start_with_a_perception_delay_and_full_time_drives_always():
+    arena = make_arena(half=6.0)
+    cfg = SimulatedOperatorConfig(map="true", bout_probability=1.0, bout_steps=(5, 5),
+                                  reaction_steps=2, command_noise=0.0)
+    env = hmcdm_env(arena, SimulatedOperator(cfg, seed=0), n=1)
+    out = env.rollout(10, ConstantPolicy((0.0, 0.0)), break_when_any_done=False)
+    active = out["next", "hmcdm", "human_active"][0, :, 0].tolist()
+    # decided at step 0, acting from step 2 for 5 steps, then a new bout starts at once
+    assert active[:9] == [False, False, True, True, True, True, True, False, False]
+    weight = MachineWeight()
+    base = fixed_env(arena, (-3.0, 0.0, 0.0), (3.0, 0.0))
+    alone = TransformedEnv(base, Compose(nav_observation(), LocalOptimumDetector(),
+                                         alert_detector(), HMCDMFusion(weight, "human_only"),
+                                         HumanInput(SimulatedOperator(
+                                             SimulatedOperatorConfig(bout_probability=0.0),
+                                             full_time=True), weight)))
+    out = alone.rollout(20, ConstantPolicy((-1.0, 0.0)), break_when_any_done=True)
+    # with no bouts at all, full time still drives: the robot moves towards the goal
+    assert float(out["next", "pose"][0, -1, 0]) > -2.0

@@ -63,10 +63,15 @@ def test_every_experiment_composes(experiment):
     assert cfg.name == experiment
 
 
-@pytest.mark.parametrize("group", ["model", "train", "eval", "logger", "algo", "fusion", "human"])
+@pytest.mark.parametrize("group", ["model", "train", "eval", "logger", "algo", "fusion", "human",
+                                   "ltp", "env"])
 def test_every_group_option_composes(group):
-    for option in sorted(p.stem for p in (CONF / group).glob("*.yaml")):
+    options = sorted(p.stem for p in (CONF / group).glob("*.yaml"))
+    assert options
+    for option in options:
         extra = ["human=expert"] if group == "fusion" and option != "none" else []
+        if group == "human" and option == "ltp_guide":
+            extra = ["ltp=paper"]
         compose_run(f"{group}={option}", *extra)
 
 
@@ -77,10 +82,13 @@ def test_every_group_option_composes(group):
     ("+algo.learning_rate=0.1", "learning_rate"),
     ("train.frames_per_batch=250", "multiple"),
     ("fusion=hmcdm", "fusion"),
+    ("human=ltp_guide", "ltp=paper"),
+    ("ltp=paper ltp.w1=-1", "w1"),
+    ("ltp=paper ltp.top_k=500", "top_k"),
 ])
 def test_invalid_overrides_fail_clearly(override, match):
     with pytest.raises(ConfigError, match=match):
-        compose_run(override)
+        compose_run(*override.split())
 
 
 def test_run_config_defaults_match_dataclass():

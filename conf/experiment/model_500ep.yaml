@@ -1,8 +1,9 @@
 # @package _global_
-# H-MCDM trained for only 500 episodes.
+# H-MCDM trained for only 500 episodes (paper's Model-500ep); see model_100ep.
 defaults:
-  - override /fusion: hmcdm
-  - override /human: expert
+  - hmcdm_1h
 name: model_500ep
 train:
   max_episodes: 500
+algo:
+  init_random_frames: 1024

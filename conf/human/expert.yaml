@@ -18,3 +18,6 @@ simulated:
   stop_distance: 0.45      # m: full stop in front of an obstacle
   clearance_cost: 4.0      # paths keep away from walls: up to 5x cost per metre near them
   comfort_distance: 1.0    # m
+  ltp_guidance: false      # picks local target points (HM-DRL; see human/ltp_guide)
+  ltp_decision_every: 10
+  ltp_error_rate: 0.0

@@ -157,7 +157,10 @@ class SimulatedOperatorConfig:
     ``stop_distance``) and steer away from the nearest return within it (m, robot frame).
     ``clearance_cost`` > 0 makes paths keep their distance: a cell closer to an obstacle than
     ``comfort_distance`` (m) costs up to ``1 + clearance_cost`` per metre (people do not
-    brush walls; shortest paths do).
+    brush walls; shortest paths do). ``ltp_guidance``: every ``ltp_decision_every`` steps the
+    operator looks at the numbered LTP list and presses the number of the candidate with the
+    lowest true cost-to-go to the goal (privileged: the real map) when it is not the one being
+    driven to; with ``ltp_error_rate`` it presses a random shown number instead.
     """
 
     map: str = "true"
@@ -176,13 +179,18 @@ class SimulatedOperatorConfig:
     stop_distance: float = 0.45
     clearance_cost: float = 0.0
     comfort_distance: float = 1.0
+    ltp_guidance: bool = False
+    ltp_decision_every: int = 10
+    ltp_error_rate: float = 0.0
 
     def __post_init__(self) -> None:
         if self.map not in ("true", "sensor"):
             raise ValueError(f"operator map must be 'true' or 'sensor', got {self.map!r}")
         if self.compensation not in ("none", "full"):
             raise ValueError(f"compensation must be 'none' or 'full', got {self.compensation!r}")
-        for name in ("bout_probability", "alert_response"):
+        if self.ltp_decision_every < 1:
+            raise ValueError("ltp_decision_every must be >= 1 step")
+        for name in ("bout_probability", "alert_response", "ltp_error_rate"):
             if not 0 <= getattr(self, name) <= 1:
                 raise ValueError(f"{name} must be in [0, 1]")
         if self.reaction_steps < 0 or self.resolution <= 0 or self.lookahead <= 0:
@@ -218,6 +226,7 @@ class SimulatedOperator:
         self._beam_angles = env.beam_angles
         n = env.num_robots
         self._fields: list[np.ndarray | None] = [None] * n
+        self._true_fields: list[np.ndarray | None] = [None] * n  # LTP guidance
         self._grids: list[tuple[np.ndarray, tuple[float, float]] | None] = [None] * n
         self._hits: list[np.ndarray | None] = [None] * n  # raw lidar hits (sensor map)
         self._bout = np.zeros(n, dtype=np.int64)  # steps left in the current bout
@@ -231,6 +240,7 @@ class SimulatedOperator:
         sensor map, everything seen."""
         for i in robots:
             self._fields[int(i)] = None
+            self._true_fields[int(i)] = None
             if self.config.map == "sensor":
                 self._grids[int(i)] = self._grid_of(int(i), fresh=True)
         self._bout[robots] = 0
@@ -407,5 +417,49 @@ class SimulatedOperator:
         robot = env.config.robot
         action[:, 0].clamp_(0.0, robot.v_max)
         action[:, 1].clamp_(-robot.w_max, robot.w_max)
-        return OperatorCommand(action, torch.from_numpy(active),
-                               torch.full((n,), -1, dtype=torch.int64))
+        choice = torch.full((n,), -1, dtype=torch.int64)
+        if cfg.ltp_guidance and ("ltp", "candidates") in tensordict.keys(True):
+            choice = self._choose_ltp(tensordict)
+        return OperatorCommand(action, torch.from_numpy(active), choice)
+
+    # ---------------------------------------------------------------- LTP guidance
+    def _choose_ltp(self, tensordict) -> torch.Tensor:
+        """The number (0..k-1) of the shown LTP with the lowest true cost-to-go, pressed when
+        it differs from the LTP being driven to (-1: no key pressed)."""
+        cfg = self.config
+        n = self.env.num_robots
+        choice = np.full(n, -1, dtype=np.int64)
+        steps = np.asarray(self.env.step_count).reshape(n)
+        candidates = tensordict["ltp", "candidates"].double().numpy()
+        shown = tensordict["ltp", "shown"].numpy()
+        selected = tensordict["ltp", "selected"].double().numpy()
+        engaged = tensordict["ltp", "engaged"].reshape(n).numpy()
+        for i in np.flatnonzero(steps % cfg.ltp_decision_every == 0):
+            ok = np.flatnonzero(shown[i])
+            if ok.size == 0:
+                continue
+            if self.rng.random() < cfg.ltp_error_rate:
+                choice[i] = int(self.rng.choice(ok))
+                continue
+            field, origin, shape = self._true_field(int(i))
+            cost = np.array([field[self._cell(candidates[i, k], origin, shape)] for k in ok])
+            best = int(ok[int(np.argmin(cost))])
+            if not engaged[i] or not np.allclose(candidates[i, best], selected[i]):
+                choice[i] = best
+        return torch.from_numpy(choice)
+
+    def _true_field(self, i: int):
+        """Cost-to-go to the goal on the true map (once per episode)."""
+        if self._true_fields[i] is None:
+            cfg = self.config
+            arena = self.env.scenarios[i].arena
+            xmin, ymin, xmax, ymax = arena.bounds
+            w = int(math.ceil((xmax - xmin) / cfg.resolution))
+            h = int(math.ceil((ymax - ymin) / cfg.resolution))
+            ys = ymin + (np.arange(h) + 0.5) * cfg.resolution
+            xs = xmin + (np.arange(w) + 0.5) * cfg.resolution
+            free = arena.clearance(np.stack(np.meshgrid(xs, ys), axis=-1)) > cfg.inflation
+            goal = self._cell(np.asarray(self.env.scenarios[i].goal), (xmin, ymin), free.shape)
+            self._true_fields[i] = (cost_to_go(free, goal, cfg.resolution), (xmin, ymin),
+                                    free.shape)
+        return self._true_fields[i]

@@ -106,6 +106,7 @@ class HumanInput(Transform):
         tensordict.set(("human", "action"),
                        velocity_to_action(command.action, robot.v_max, robot.w_max).clamp(-1, 1))
         tensordict.set(("human", "active"), command.active.reshape(-1, 1))
+        tensordict.set(("human", "ltp_choice"), command.ltp_choice.reshape(-1, 1))
         self.last_ltp_choice = command.ltp_choice
         return tensordict
 

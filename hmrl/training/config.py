@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 from hmrl.config import check_positive
 from hmrl.envs.config import EnvConfig
 from hmrl.human.config import FusionConfig, HumanConfig
+from hmrl.ltp.config import LTPConfig
 
 __all__ = ["AlgoConfig", "EvalConfig", "LoggerConfig", "ModelConfig", "RunConfig", "TrainConfig"]
 
@@ -152,7 +153,7 @@ class LoggerConfig:
 
 @dataclass(frozen=True)
 class RunConfig:
-    """Everything one run needs. ``ltp`` is the next component (only ``none`` for now)."""
+    """Everything one run needs."""
 
     name: str = "basic_drl"
     seed: int = 0
@@ -165,11 +166,12 @@ class RunConfig:
     logger: LoggerConfig = field(default_factory=LoggerConfig)
     fusion: FusionConfig = field(default_factory=FusionConfig)
     human: HumanConfig = field(default_factory=HumanConfig)
-    ltp: str = "none"
+    ltp: LTPConfig = field(default_factory=LTPConfig)
 
     def __post_init__(self) -> None:
-        if self.ltp != "none":
-            raise ValueError(f"ltp={self.ltp!r}: only 'none' is available in this version")
+        guided = self.human.operator == "simulated" and self.human.simulated.ltp_guidance
+        if guided and not self.ltp.enabled:
+            raise ValueError("human.simulated.ltp_guidance needs local target points (ltp=paper)")
         if self.fusion.mode != "none" and self.human.operator == "none":
             raise ValueError(f"fusion.mode={self.fusion.mode!r} needs a human operator "
                              "(human=expert, novice, ...)")

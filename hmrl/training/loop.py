@@ -19,6 +19,7 @@ from hmrl.config import to_dict
 from hmrl.envs import make_env
 from hmrl.evaluation import evaluate
 from hmrl.human import HMCDM_KEYS, add_human_transforms, store_executed_action
+from hmrl.ltp import add_ltp
 from hmrl.training.checkpoint import load_checkpoint, rng_state, save_checkpoint, set_rng_state
 from hmrl.training.config import RunConfig
 from hmrl.training.td3 import (
@@ -81,6 +82,7 @@ def _make_train_env(cfg: RunConfig):
     weight = None
     if cfg.fusion.mode != "none":
         weight = add_human_transforms(env, cfg.fusion, cfg.human, cfg.seed)
+    add_ltp(env, cfg.ltp)  # LTPs during training too, when enabled (the paper: decision only)
     env.append_transform(RewardSum())
     return env, weight
 

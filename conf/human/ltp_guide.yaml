@@ -1,0 +1,10 @@
+# HM-DRL decision phase: the simulated person only picks LTPs (keys 0-9), never steers.
+defaults:
+  - expert
+  - _self_
+simulated:
+  bout_probability: 0.0
+  alert_response: 0.0
+  ltp_guidance: true
+  ltp_decision_every: 10   # steps between looks at the numbered list (1 s)
+  ltp_error_rate: 0.1      # presses a random shown number instead

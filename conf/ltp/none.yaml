@@ -1,0 +1,2 @@
+# No local target points: the policy always sees the global goal.
+enabled: false

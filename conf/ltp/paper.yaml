@@ -1,0 +1,24 @@
+# Local target points with the paper's Table 1 values (alpha, beta, l_c, l_r, d, 400, w1, w2).
+# See docs/ltp.md for what each value does and for the choices the paper leaves open.
+enabled: true
+close_angle: 1.0471975511965976   # alpha = pi/3 rad
+close_radius: 1.5                 # l_c m
+far_angle: 0.5235987755982988     # beta = pi/6 rad
+far_radius: 2.5                   # l_r m
+gap_threshold: 1.5                # d m
+sector_stride: 10                 # beams (10 deg with 180 beams)
+depth: 1.0                        # points at l_c / l_r on the bisector
+capacity: 400
+dedup_radius: 0.5                 # m
+reach_radius: 0.5                 # m: visited
+obstacle_clearance: 0.4           # m: removed when a return is this close
+step_budget: 80                   # steps before a selected point counts as unreachable
+w1: 1.3
+w2: 0.7
+obstacle_penalty: 1.0             # P_o; the paper's literal value is -1 (see docs/ltp.md)
+obstacle_radius: 1.0              # m
+top_k: 10
+direct_distance: 3.0              # m: the goal drives directly when this near and in sight
+corridor: 0.3                     # m: half-width of the line of sight to the goal
+near_distance: 0.0                # m: the goal drives when this near, in sight or not
+switch_margin: 0.0                # keep the current LTP unless another is this much better

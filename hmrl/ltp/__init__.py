@@ -1,0 +1,24 @@
+"""Local target points (paper Sec. 3.2): candidates from the scan, the SLTP memory, the
+heuristic of Eqs. (6)-(8), and the :class:`LTPGoal` transform that substitutes the goal."""
+
+from hmrl.ltp.candidates import endpoints, gap_candidates, sector_candidates, sector_windows
+from hmrl.ltp.config import LTPConfig
+from hmrl.ltp.heuristic import goal_in_sight, ltp_scores, rank_candidates
+from hmrl.ltp.memory import LTPMemory, insert_points, within
+from hmrl.ltp.transform import LTPGoal, add_ltp
+
+__all__ = [
+    "LTPConfig",
+    "LTPGoal",
+    "LTPMemory",
+    "add_ltp",
+    "endpoints",
+    "gap_candidates",
+    "goal_in_sight",
+    "insert_points",
+    "ltp_scores",
+    "rank_candidates",
+    "sector_candidates",
+    "sector_windows",
+    "within",
+]

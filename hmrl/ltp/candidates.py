@@ -1,0 +1,81 @@
+"""Local-target-point (LTP) candidates from one scan (paper Sec. 3.2, Fig. 5a).
+
+All functions are pure, batched over robots (leading dims ``[...]``), and return world-frame
+points. Scans are ordered right to left (robot frame, as :func:`hmrl.geometry.beam_angles`).
+
+Rules (Table 1 values are the config defaults):
+
+1. *free close-range sector*: no return within ``l_c`` = 1.5 m over a sector of ``alpha`` =
+   pi/3 -> a point on the sector's bisector;
+2. *free long-range sector*: no return within ``l_r`` = 2.5 m over ``beta`` = pi/6 -> a point
+   on its bisector;
+3. *gap*: consecutive readings differing by more than ``d`` = 1.5 m -> a point at the centre
+   of the gap, i.e. the midpoint of the two beams' end points.
+
+Sectors slide over the scan by ``stride`` beams; the last window is aligned with the scan's
+left edge, so sectors touching either edge are always tested. A rule-1/2 point lies at
+``depth`` x the sector radius along the bisector (1.0: on the boundary of the space the scan
+shows free).
+"""
+
+from __future__ import annotations
+
+import math
+
+import torch
+
+__all__ = ["endpoints", "gap_candidates", "sector_candidates", "sector_windows"]
+
+
+def endpoints(ranges: torch.Tensor, beam_angles: torch.Tensor, pose: torch.Tensor
+              ) -> torch.Tensor:
+    """World-frame end points ``[..., B, 2]`` of ranges ``[..., B]`` (m) from ``pose``
+    ``[..., 3]`` (x m, y m, yaw rad); ``beam_angles`` ``[B]`` in the robot frame (rad)."""
+    angle = pose[..., 2:3] + beam_angles
+    return torch.stack((pose[..., 0:1] + ranges * torch.cos(angle),
+                        pose[..., 1:2] + ranges * torch.sin(angle)), -1)
+
+
+def sector_windows(num_beams: int, width_beams: int, stride: int) -> torch.Tensor:
+    """Start indices of the sliding sectors: every ``stride`` beams, plus one flush with the
+    last beam."""
+    if not 1 <= width_beams <= num_beams or stride < 1:
+        raise ValueError(f"sector of {width_beams} beams (stride {stride}) does not fit a "
+                         f"{num_beams}-beam scan")
+    starts = list(range(0, num_beams - width_beams + 1, stride))
+    if starts[-1] != num_beams - width_beams:
+        starts.append(num_beams - width_beams)
+    return torch.tensor(starts, dtype=torch.int64)
+
+
+def sector_candidates(ranges: torch.Tensor, beam_angles: torch.Tensor, pose: torch.Tensor,
+                      angle: float, radius: float, stride: int = 5, depth: float = 1.0
+                      ) -> tuple[torch.Tensor, torch.Tensor]:
+    """Rules 1 and 2: points on the bisectors of sectors free of returns within ``radius``.
+
+    ``angle`` (rad) is the sector's width, rounded to whole beams. Returns ``xy``
+    ``[..., W, 2]`` (world frame, m) and ``valid`` ``[..., W]`` (the sector is free).
+    """
+    num_beams = ranges.shape[-1]
+    spacing = float(beam_angles[1] - beam_angles[0]) if num_beams > 1 else math.pi
+    width = max(1, min(num_beams, round(angle / spacing)))
+    starts = sector_windows(num_beams, width, stride)
+    index = starts[:, None] + torch.arange(width)  # [W, width]
+    window = ranges[..., index]  # [..., W, width]
+    valid = window.amin(-1) > radius
+    bisector = 0.5 * (beam_angles[starts] + beam_angles[starts + width - 1])  # [W]
+    heading = pose[..., 2:3] + bisector
+    xy = torch.stack((pose[..., 0:1] + depth * radius * torch.cos(heading),
+                      pose[..., 1:2] + depth * radius * torch.sin(heading)), -1)
+    return xy, valid
+
+
+def gap_candidates(ranges: torch.Tensor, beam_angles: torch.Tensor, pose: torch.Tensor,
+                   threshold: float, max_range: float) -> tuple[torch.Tensor, torch.Tensor]:
+    """Rule 3: the centre of every gap between consecutive readings differing by more than
+    ``threshold`` (m); ranges are capped at ``max_range``. Returns ``xy`` ``[..., B-1, 2]``
+    (world frame, m) and ``valid`` ``[..., B-1]``."""
+    capped = ranges.clamp(max=max_range)
+    ends = endpoints(capped, beam_angles, pose)
+    valid = (capped[..., 1:] - capped[..., :-1]).abs() > threshold
+    return 0.5 * (ends[..., 1:, :] + ends[..., :-1, :]), valid

@@ -1,0 +1,66 @@
+"""Configuration of LTP extraction, memory, scoring and switching (defaults: paper Table 1)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+__all__ = ["LTPConfig"]
+
+
+@dataclass(frozen=True)
+class LTPConfig:
+    """Angles in rad, distances in m, budgets in control steps. ``enabled``: whether runs use
+    LTPs at all (``ltp=none`` / ``ltp=paper`` in Hydra).
+
+    Extraction: ``close_angle``/``close_radius`` (alpha, l_c), ``far_angle``/``far_radius``
+    (beta, l_r), ``gap_threshold`` (d), sliding ``sector_stride`` (beams) and ``depth`` (where
+    on the bisector, as a fraction of the sector radius). Memory: ``capacity``,
+    ``dedup_radius``, ``reach_radius`` (visited), ``obstacle_clearance`` (removed when a
+    return is this close), ``step_budget`` (steps a selected point may take before it counts
+    as unreachable). Scoring: ``w1``, ``w2``, ``obstacle_penalty`` (P_o; the paper's value is
+    -1) within ``obstacle_radius``; ``top_k`` shown to the operator. Switching: the global goal
+    drives when it is within ``direct_distance`` and the scan shows a corridor of half-width
+    ``corridor`` free up to it, or whenever it is within ``near_distance``; otherwise the best
+    LTP (the goal too when none is stored). ``switch_margin`` > 0 keeps the current LTP until
+    another one scores at least that much lower (0: argmin every step, as Algorithm 2).
+    """
+
+    enabled: bool = False
+    close_angle: float = math.pi / 3
+    close_radius: float = 1.5
+    far_angle: float = math.pi / 6
+    far_radius: float = 2.5
+    gap_threshold: float = 1.5
+    sector_stride: int = 10
+    depth: float = 1.0
+    capacity: int = 400
+    dedup_radius: float = 0.5
+    reach_radius: float = 0.5
+    obstacle_clearance: float = 0.4
+    step_budget: int = 80
+    w1: float = 1.3
+    w2: float = 0.7
+    obstacle_penalty: float = 1.0
+    obstacle_radius: float = 1.0
+    top_k: int = 10
+    direct_distance: float = 3.0
+    corridor: float = 0.3
+    near_distance: float = 0.0
+    switch_margin: float = 0.0
+
+    def __post_init__(self) -> None:
+        positive = ("close_angle", "close_radius", "far_angle", "far_radius", "gap_threshold",
+                    "sector_stride", "depth", "capacity", "dedup_radius", "reach_radius",
+                    "step_budget", "obstacle_radius", "top_k")
+        for name in positive:
+            if not getattr(self, name) > 0:
+                raise ValueError(f"ltp.{name} must be > 0, got {getattr(self, name)}")
+        for name in ("obstacle_clearance", "direct_distance", "corridor", "w1", "w2",
+                     "near_distance", "switch_margin"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"ltp.{name} must be >= 0, got {getattr(self, name)}")
+        if self.top_k > self.capacity:
+            raise ValueError(f"ltp.top_k ({self.top_k}) exceeds ltp.capacity ({self.capacity})")
+        if self.close_angle > math.pi or self.far_angle > math.pi:
+            raise ValueError("ltp sector angles must not exceed the pi field of view")

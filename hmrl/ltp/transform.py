@@ -1,0 +1,285 @@
+"""``LTPGoal``: the TorchRL transform that drives the policy to local target points.
+
+Each step (and at reset) it extracts candidates from the scan, updates the per-robot SLTP,
+scores it and rewrites the goal the policy sees (``("nav", "goal_polar")``, robot frame:
+distance m, bearing rad) with the selected LTP, so an unchanged navigation policy drives to
+it. Put it *before* the observation concatenation::
+
+    env = make_env(...)                      # Compose(nav_observation(), ...)
+    env.insert_transform(0, LTPGoal(LTPConfig()))
+
+Outputs (``[N, ...]``): ``("ltp", "candidates")`` ``[N, k, 2]`` world-frame xy of the ``k``
+best points (best first, as shown to an operator as 0..k-1), ``("ltp", "scores")`` ``[N, k]``
+(H; ``inf`` where fewer are stored), ``("ltp", "shown")`` ``[N, k]`` bool, ``("ltp",
+"selected")`` ``[N, 2]`` the point driven to (the global goal when none), ``("ltp",
+"engaged")`` ``[N, 1]`` an LTP (not the goal) drives, ``("ltp", "count")`` ``[N, 1]`` points
+stored, ``("ltp", "human")`` ``[N, 1]`` lambda_h (a human choice is in force), ``("ltp",
+"override")`` ``[N, 1]`` that choice differs from argmin H, ``("ltp", "pressed")`` ``[N, 1]``
+a key press took effect this step, and ``("ltp",
+"global_goal_polar")`` ``[N, 2]`` the untouched goal.
+
+Human choice: an integer ``choice_key`` (default ``("human", "ltp_choice")``, -1 = none) in
+the action TensorDict selects the candidate shown as that number at the previous step; it
+takes effect in this step's decision and stays in force until that point is visited or
+removed.
+"""
+
+from __future__ import annotations
+
+import torch
+from tensordict import TensorDictBase
+from tensordict.utils import NestedKey
+from torchrl.data import Bounded, Categorical, Composite, Unbounded
+from torchrl.envs import Transform
+
+from hmrl.geometry import goal_polar
+from hmrl.ltp.candidates import endpoints, gap_candidates, sector_candidates
+from hmrl.ltp.config import LTPConfig
+from hmrl.ltp.heuristic import goal_in_sight, ltp_scores, rank_candidates
+from hmrl.ltp.memory import LTPMemory, insert_points, nearest_distance, within
+
+__all__ = ["LTPGoal", "add_ltp"]
+
+_OUT = ("candidates", "scores", "shown", "selected", "engaged", "count", "human", "override",
+        "pressed", "global_goal_polar")
+
+
+class LTPGoal(Transform):
+    """Local-target-point goal substitution (see the module docstring).
+
+    ``beam_angles`` ``[B]`` (robot frame, rad) and ``max_range`` (m) default to the base
+    env's (a :class:`~hmrl.envs.LidarNavEnv`); key names are arguments, so any env with a
+    pose, a world-frame goal, a planar scan and a polar goal works.
+    """
+
+    def __init__(self, config: LTPConfig | None = None, beam_angles=None,
+                 max_range: float | None = None, pose_key: NestedKey = "pose",
+                 goal_key: NestedKey = "goal_xy", ranges_key: NestedKey = ("lidar", "ranges"),
+                 goal_polar_key: NestedKey = ("nav", "goal_polar"),
+                 choice_key: NestedKey = ("human", "ltp_choice"), prefix: str = "ltp") -> None:
+        super().__init__(in_keys=[pose_key, goal_key, ranges_key],
+                         out_keys=[goal_polar_key, *((prefix, k) for k in _OUT)])
+        self.config = config or LTPConfig()
+        self.pose_key, self.goal_key, self.ranges_key = pose_key, goal_key, ranges_key
+        self.goal_polar_key, self.choice_key, self.prefix = goal_polar_key, choice_key, prefix
+        self._beam_angles = None if beam_angles is None else torch.as_tensor(
+            beam_angles, dtype=torch.float32)
+        self._max_range = max_range
+        self.memory: LTPMemory | None = None
+        self._out: dict[str, torch.Tensor] | None = None
+
+    # ---------------------------------------------------------------- plumbing
+    def _sensor(self) -> tuple[torch.Tensor, float]:
+        if self._beam_angles is None or self._max_range is None:
+            base = getattr(self.parent, "base_env", None) if self.parent is not None else None
+            if base is None or not hasattr(base, "beam_angles"):
+                raise RuntimeError("LTPGoal needs beam_angles and max_range, or a parent env "
+                                   "with beam_angles and config.lidar.max_range")
+            if self._beam_angles is None:
+                self._beam_angles = torch.as_tensor(base.beam_angles, dtype=torch.float32)
+            if self._max_range is None:
+                self._max_range = float(base.config.lidar.max_range)
+        return self._beam_angles, self._max_range
+
+    def _inputs(self, td: TensorDictBase):
+        pose = td.get(self.pose_key).float()
+        goal = td.get(self.goal_key).float()
+        ranges = td.get(self.ranges_key).float()
+        n = pose.shape[0]
+        if pose.shape != (n, 3) or goal.shape != (n, 2) or ranges.ndim != 2 \
+                or ranges.shape[0] != n:
+            raise ValueError(f"LTPGoal expects pose [N, 3], goal [N, 2] and ranges [N, B]; got "
+                             f"{tuple(pose.shape)}, {tuple(goal.shape)}, {tuple(ranges.shape)}")
+        return pose, goal, ranges
+
+    def _blank_state(self, n: int) -> None:
+        self.memory = LTPMemory.empty(n, self.config.capacity)
+        self.spent = LTPMemory.empty(n, self.config.capacity)  # visited or unreachable
+        self._selected = torch.full((n,), -1, dtype=torch.int64)
+        self._target = torch.zeros(n, 2)
+        self._steps_on = torch.zeros(n, dtype=torch.int64)
+        self._human = torch.full((n,), -1, dtype=torch.int64)
+        self._shown = torch.zeros(n, self.config.top_k, dtype=torch.int64)
+        self._shown_ok = torch.zeros(n, self.config.top_k, dtype=torch.bool)
+
+    # ---------------------------------------------------------------- the update
+    def _update(self, td: TensorDictBase, choice: torch.Tensor | None) -> dict:
+        cfg = self.config
+        beams, max_range = self._sensor()
+        pose, goal, ranges = self._inputs(td)
+        n = pose.shape[0]
+        mem = self.memory
+        hits = endpoints(ranges, beams, pose)
+        hit_ok = ranges < max_range - 1e-3
+        here = pose[:, None, :2]
+        # 1. removals: visited, next to an obstacle, unreachable (step budget spent)
+        used = mem.used()
+        stored = mem.xy[:, :used]
+        to_hit = nearest_distance(stored, hits, hit_ok)  # [N, used]
+        remove = torch.zeros_like(mem.valid)
+        remove[:, :used] = ((torch.linalg.vector_norm(stored - here, dim=-1) < cfg.reach_radius)
+                            | (to_hit < cfg.obstacle_clearance))
+        expired = (self._selected >= 0) & (self._steps_on >= cfg.step_budget)
+        rows = torch.arange(n)
+        remove[rows[expired], self._selected[expired]] = True
+        remove &= mem.valid
+        # visited and unreachable places are remembered, so the scan cannot add them again
+        gone = remove.clone()
+        gone[:, :used] &= to_hit >= cfg.obstacle_clearance
+        insert_points(self.spent, *_compact(mem.xy, gone), cfg.dedup_radius)
+        mem.valid &= ~remove
+        mem.near_obstacle[:, :used] |= to_hit < cfg.obstacle_radius
+        # 2. new candidates (not already visited or blocked), de-duplicated into free slots
+        parts = [sector_candidates(ranges, beams, pose, cfg.close_angle, cfg.close_radius,
+                                   cfg.sector_stride, cfg.depth),
+                 sector_candidates(ranges, beams, pose, cfg.far_angle, cfg.far_radius,
+                                   cfg.sector_stride, cfg.depth),
+                 gap_candidates(ranges, beams, pose, cfg.gap_threshold, max_range)]
+        new_xy = torch.cat([p[0] for p in parts], 1)
+        new_ok = torch.cat([p[1] for p in parts], 1)
+        new_xy, new_ok = _compact(new_xy, new_ok)
+        new_to_hit = nearest_distance(new_xy, hits, hit_ok)
+        new_ok &= (torch.linalg.vector_norm(new_xy - here, dim=-1) >= cfg.reach_radius) \
+            & (new_to_hit >= cfg.obstacle_clearance)
+        spent_used = self.spent.used()
+        new_ok &= ~within(new_xy, self.spent.xy[:, :spent_used],
+                          self.spent.valid[:, :spent_used], cfg.dedup_radius)
+        insert_points(mem, new_xy, new_ok, cfg.dedup_radius,
+                      near_obstacle=new_to_hit < cfg.obstacle_radius)
+        # 3. the human's choice among what was shown last step
+        pressed = torch.zeros(n, dtype=torch.bool)
+        if choice is not None:
+            k = choice.reshape(n).long()
+            pressed = (k >= 0) & (k < cfg.top_k)
+            kk = k.clamp(0, cfg.top_k - 1)
+            pressed &= self._shown_ok[rows, kk]
+            self._human = torch.where(pressed, self._shown[rows, kk], self._human)
+        alive = self._human >= 0
+        alive[alive.clone()] = mem.valid[rows[alive], self._human[alive]]
+        self._human = torch.where(alive, self._human, -1)
+        # 4. scores, the top k, and the decision
+        scores = ltp_scores(mem.xy, pose, goal, mem.near_obstacle, cfg.w1, cfg.w2,
+                            cfg.obstacle_penalty)
+        index, ok = rank_candidates(scores, mem.valid, cfg.top_k)
+        best = torch.where(ok[:, 0], index[:, 0], -1)
+        if cfg.switch_margin > 0:  # hysteresis: keep the current LTP unless clearly beaten
+            current = self._selected.clamp(min=0)
+            kept = (self._selected >= 0) & mem.valid[rows, current] & (
+                scores[rows, current] <= scores[rows, best.clamp(min=0)] + cfg.switch_margin)
+            best = torch.where(kept, self._selected, best)
+        direct = goal_in_sight(ranges, beams, pose, goal, cfg.direct_distance, cfg.corridor)
+        direct |= torch.linalg.vector_norm(goal - pose[:, :2], dim=-1) <= cfg.near_distance
+        chosen = torch.where(direct | (best < 0), -1, best)
+        chosen = torch.where(alive, self._human, chosen)
+        target = torch.where((chosen >= 0)[:, None], mem.xy[rows, chosen.clamp(min=0)], goal)
+        same = (chosen >= 0) & (chosen == self._selected) & ~remove[rows, chosen.clamp(min=0)]
+        self._steps_on = torch.where(same, self._steps_on + 1, 0)
+        self._selected, self._target = chosen, target
+        self._shown, self._shown_ok = index, ok
+        shown_scores = torch.where(ok, torch.gather(scores, 1, index), torch.inf)
+        return {
+            "candidates": torch.gather(mem.xy, 1, index[..., None].expand(n, cfg.top_k, 2)),
+            "scores": shown_scores,
+            "shown": ok,
+            "selected": target,
+            "engaged": (chosen >= 0)[:, None],
+            "count": mem.count()[:, None],
+            "human": alive[:, None],
+            "override": (alive & (self._human != best))[:, None],
+            "pressed": pressed[:, None],
+            "global_goal_polar": goal_polar(pose, goal),
+            "goal_polar": goal_polar(pose, target),
+        }
+
+    def _write(self, td: TensorDictBase, out: dict) -> TensorDictBase:
+        dtype = td.get(self.goal_polar_key).dtype
+        td.set(self.goal_polar_key, out["goal_polar"].to(dtype))
+        for key in _OUT:
+            td.set((self.prefix, key), out[key])
+        return td
+
+    # ---------------------------------------------------------------- TorchRL hooks
+    def _reset(self, tensordict: TensorDictBase, tensordict_reset: TensorDictBase
+               ) -> TensorDictBase:
+        n = tensordict_reset.batch_size[0]
+        mask = tensordict.get("_reset", None) if tensordict is not None else None
+        mask = torch.ones(n, dtype=torch.bool) if mask is None else mask.reshape(n).bool()
+        if self.memory is None or self.memory.valid.shape[0] != n or self._out is None:
+            self._blank_state(n)
+            mask = torch.ones(n, dtype=torch.bool)
+        keep = ~mask
+        saved = self._state() if keep.any() else None
+        self.memory.clear(mask)
+        self.spent.clear(mask)
+        self._selected[mask], self._steps_on[mask], self._human[mask] = -1, 0, -1
+        out = self._update(tensordict_reset, None)
+        if saved is not None:  # robots that did not reset keep their state and outputs
+            self._merge_state(saved, keep)
+            out = {k: torch.where(_expand(keep, v), self._out[k], v) for k, v in out.items()}
+        self._out = out
+        return self._write(tensordict_reset, out)
+
+    def _step(self, tensordict: TensorDictBase, next_tensordict: TensorDictBase
+              ) -> TensorDictBase:
+        if self.memory is None:
+            raise RuntimeError("LTPGoal: reset the environment before stepping")
+        choice = tensordict.get(self.choice_key, None)
+        self._out = self._update(next_tensordict, choice)
+        return self._write(next_tensordict, self._out)
+
+    def _state(self) -> dict:
+        m = self.memory
+        return {"xy": m.xy.clone(), "valid": m.valid.clone(), "near": m.near_obstacle.clone(),
+                "spent_xy": self.spent.xy.clone(), "spent_valid": self.spent.valid.clone(),
+                "selected": self._selected.clone(), "target": self._target.clone(),
+                "steps_on": self._steps_on.clone(), "human": self._human.clone(),
+                "shown": self._shown.clone(), "shown_ok": self._shown_ok.clone()}
+
+    def _merge_state(self, saved: dict, keep: torch.Tensor) -> None:
+        m = self.memory
+        m.xy[keep], m.valid[keep], m.near_obstacle[keep] = (saved["xy"][keep],
+                                                            saved["valid"][keep],
+                                                            saved["near"][keep])
+        self.spent.xy[keep], self.spent.valid[keep] = (saved["spent_xy"][keep],
+                                                      saved["spent_valid"][keep])
+        for name in ("selected", "target", "steps_on", "human", "shown", "shown_ok"):
+            getattr(self, "_" + name)[keep] = saved[name][keep]
+
+    def transform_observation_spec(self, observation_spec: Composite) -> Composite:
+        n, k = observation_spec.shape[0], self.config.top_k
+        boolean = {"shape": (n, 1), "dtype": torch.bool}
+        observation_spec[self.prefix] = Composite(
+            candidates=Unbounded(shape=(n, k, 2)), scores=Unbounded(shape=(n, k)),
+            shown=Categorical(2, shape=(n, k), dtype=torch.bool),
+            selected=Unbounded(shape=(n, 2)), engaged=Categorical(2, **boolean),
+            count=Bounded(0, self.config.capacity, shape=(n, 1), dtype=torch.int64),
+            human=Categorical(2, **boolean), override=Categorical(2, **boolean),
+            pressed=Categorical(2, **boolean),
+            global_goal_polar=Unbounded(shape=(n, 2)), shape=(n,))
+        return observation_spec
+
+    def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
+        raise RuntimeError("LTPGoal keeps a memory per robot and works only inside an env")
+
+
+def add_ltp(env, config: LTPConfig) -> LTPGoal | None:
+    """Insert an :class:`LTPGoal` first in a ``TransformedEnv`` (before the observation is
+    concatenated) when ``config.enabled``; returns it (None when disabled)."""
+    if not config.enabled:
+        return None
+    transform = LTPGoal(config)
+    env.insert_transform(0, transform)
+    return transform
+
+
+def _compact(xy: torch.Tensor, valid: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """Valid points first (order kept), cut to the largest count over robots."""
+    order = torch.argsort((~valid).to(torch.int8), dim=-1, stable=True)
+    m = int(valid.sum(-1).max()) if valid.numel() else 0
+    order = order[:, :m]
+    return torch.gather(xy, 1, order[..., None].expand(*order.shape, 2)), \
+        torch.gather(valid, 1, order)
+
+
+def _expand(mask: torch.Tensor, like: torch.Tensor) -> torch.Tensor:
+    return mask.reshape(mask.shape[0], *([1] * (like.ndim - 1)))

@@ -1,0 +1,263 @@
+"""LTP: candidate rules, heuristic, memory and the goal-substitution transform."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import torch
+from torchrl.envs import Compose, TransformedEnv
+
+from hmrl.envs.transforms import LocalOptimumDetector, nav_observation
+from hmrl.geometry import goal_polar
+from hmrl.ltp import (
+    LTPConfig,
+    LTPGoal,
+    LTPMemory,
+    gap_candidates,
+    goal_in_sight,
+    insert_points,
+    ltp_scores,
+    rank_candidates,
+    sector_candidates,
+    sector_windows,
+)
+from hmrl.policies import ConstantPolicy
+
+from .conftest import fixed_env, make_arena
+
+DEG = math.pi / 180
+
+
+def twelve_beams() -> torch.Tensor:
+    """12 beams over pi, 15 deg apart: -82.5, -67.5, ..., 82.5 deg."""
+    return (-90 + 7.5 + 15 * torch.arange(12, dtype=torch.float64)) * DEG
+
+
+def test_sector_windows_slide_and_end_flush_with_the_scan():
+    assert sector_windows(12, 4, 3).tolist() == [0, 3, 6, 8]
+    assert sector_windows(12, 4, 4).tolist() == [0, 4, 8]
+    with pytest.raises(ValueError, match="does not fit"):
+        sector_windows(12, 13, 1)
+
+
+def test_free_sectors_give_points_on_their_bisectors_including_the_edges():
+    beams = twelve_beams()
+    ranges = torch.full((1, 12), 5.0, dtype=torch.float64)
+    ranges[0, 1] = 1.0  # a return at 1 m in the rightmost sector
+    pose = torch.tensor([[1.0, 2.0, math.pi / 2]], dtype=torch.float64)
+    xy, valid = sector_candidates(ranges, beams, pose, math.pi / 3, 1.5, stride=3)
+    # 60 deg = 4 beams; windows at beams 0-3, 3-6, 6-9, 8-11
+    assert valid.tolist() == [[False, True, True, True]]
+    # window 8-11 touches the left edge: bisector (37.5 + 82.5) / 2 = 60 deg, world 150 deg
+    torch.testing.assert_close(xy[0, 3], torch.tensor([1.0 + 1.5 * math.cos(150 * DEG),
+                                                       2.0 + 1.5 * math.sin(150 * DEG)],
+                                                      dtype=torch.float64))
+    # window 3-6: bisector (-37.5 + 7.5) / 2 = -15 deg, world 75 deg
+    torch.testing.assert_close(xy[0, 1], torch.tensor([1.0 + 1.5 * math.cos(75 * DEG),
+                                                       2.0 + 1.5 * math.sin(75 * DEG)],
+                                                      dtype=torch.float64))
+    # a long-range sector needs 2.5 m free: the 5 m scan passes, a 2 m one does not
+    _, far_ok = sector_candidates(ranges.clamp(max=2.0), beams, pose, math.pi / 6, 2.5)
+    assert not far_ok.any()
+
+
+def test_gaps_put_a_point_midway_between_the_two_end_points():
+    beams = torch.tensor([-90.0, -45.0, 0.0, 45.0, 90.0], dtype=torch.float64) * DEG
+    ranges = torch.tensor([[2.0, 2.0, 6.0, 6.0, 1.0]], dtype=torch.float64)
+    pose = torch.zeros(1, 3, dtype=torch.float64)
+    xy, valid = gap_candidates(ranges, beams, pose, threshold=1.5, max_range=10.0)
+    assert valid.tolist() == [[False, True, False, True]]  # jumps of 4 m and 5 m
+    r2 = math.sqrt(2)
+    torch.testing.assert_close(xy[0, 1], torch.tensor([(r2 + 6.0) / 2, -r2 / 2],
+                                                      dtype=torch.float64))
+    # the last gap touches the scan's left edge (beam 4 at +90 deg)
+    torch.testing.assert_close(xy[0, 3], torch.tensor([3 * r2 / 2, (3 * r2 + 1) / 2],
+                                                      dtype=torch.float64))
+    # readings beyond the lidar's range count as max range
+    xy, valid = gap_candidates(torch.tensor([[2.0, 50.0]], dtype=torch.float64),
+                               beams[[2, 3]], pose, threshold=1.5, max_range=8.0)
+    assert valid.tolist() == [[True]]
+    end = 8.0 * torch.tensor([math.cos(45 * DEG), math.sin(45 * DEG)], dtype=torch.float64)
+    torch.testing.assert_close(xy[0, 0], (torch.tensor([2.0, 0.0], dtype=torch.float64)
+                                          + end) / 2)
+
+
+@pytest.mark.parametrize("yaw", [3.0, -3.0])
+@pytest.mark.parametrize("penalty", [1.0, -1.0])
+def test_heuristic_by_hand_with_wrapping_and_both_obstacle_signs(yaw, penalty):
+    pose = torch.tensor([[0.0, 0.0, yaw]], dtype=torch.float64)
+    xy = torch.tensor([[[-1.0, 0.0], [0.0, 2.0]]], dtype=torch.float64)
+    goal = torch.tensor([[-4.0, 4.0]], dtype=torch.float64)
+    near = torch.tensor([[True, False]])
+    h = ltp_scores(xy, pose, goal, near, w1=1.3, w2=0.7, obstacle_penalty=penalty)
+    # candidate 0: d_c = 1, beta2 = pi - yaw wrapped (|.| = pi - 3 either way), d_g = 5
+    assert float(h[0, 0]) == pytest.approx(1.3 * (1 + math.pi - 3.0) + 0.7 * 5 + penalty)
+    # candidate 1: d_c = 2, beta2 = pi/2 - yaw, d_g = hypot(4, 2), no obstacle
+    beta = abs((math.pi / 2 - yaw + math.pi) % (2 * math.pi) - math.pi)
+    assert float(h[0, 1]) == pytest.approx(1.3 * (2 + beta) + 0.7 * math.hypot(4, 2))
+
+
+def test_ranking_is_argmin_first_and_pads_missing_ones():
+    scores = torch.tensor([[3.0, 1.0, 2.0, 5.0]])
+    valid = torch.tensor([[True, True, False, True]])
+    index, ok = rank_candidates(scores, valid, k=3)
+    assert index.tolist() == [[1, 0, 3]] and ok.all()
+    index, ok = rank_candidates(scores, valid, k=6)
+    assert index[0, :3].tolist() == [1, 0, 3] and ok.tolist() == [[True] * 3 + [False] * 3]
+
+
+def test_memory_capacity_and_deduplication():
+    memory = LTPMemory.empty(2, capacity=3)
+    far_apart = torch.tensor([[[0.0, 0.0], [2.0, 0.0], [4.0, 0.0], [6.0, 0.0], [8.0, 0.0]],
+                              [[0.0, 0.0], [0.1, 0.0], [0.2, 0.0], [3.0, 0.0], [3.3, 0.0]]])
+    stored = insert_points(memory, far_apart, torch.ones(2, 5, dtype=torch.bool), 0.5)
+    # robot 0: only 3 fit; robot 1: 0.1 and 0.2 duplicate 0.0, 3.3 duplicates 3.0
+    assert stored.tolist() == [[True, True, True, False, False],
+                               [True, False, False, True, False]]
+    assert memory.count().tolist() == [3, 2]
+    # a point within the radius of a stored one is a duplicate; a far one takes the free slot
+    again = torch.tensor([[[2.2, 0.0]], [[-5.0, 0.0]]])
+    stored = insert_points(memory, again, torch.ones(2, 1, dtype=torch.bool), 0.5)
+    assert stored.tolist() == [[False], [True]]
+    assert memory.count().tolist() == [3, 3]
+    assert sorted(memory.xy[1, :, 0].tolist()) == [-5.0, 0.0, 3.0]
+
+
+def test_goal_in_sight_needs_a_clear_corridor_and_the_distance():
+    beams = twelve_beams()
+    pose = torch.zeros(2, 3)
+    goal = torch.tensor([[2.0, 0.0], [2.0, 0.0]])
+    ranges = torch.full((2, 12), 10.0)
+    ranges[1, 5] = 1.0  # robot 1: a return at 1 m right next to the goal direction
+    sight = goal_in_sight(ranges, beams.float(), pose, goal, max_distance=3.0, corridor=0.3)
+    assert sight.tolist() == [True, False]
+    far = goal_in_sight(ranges, beams.float(), pose, goal, max_distance=1.5, corridor=0.3)
+    assert far.tolist() == [False, False]
+    behind = goal_in_sight(ranges, beams.float(), pose, -goal, max_distance=3.0, corridor=0.3)
+    assert behind.tolist() == [False, False]
+
+
+def ltp_env(arena, start, goal, n=1, config=None):
+    base = fixed_env(arena, start, goal, num_robots=n)
+    transform = LTPGoal(config or LTPConfig())
+    env = TransformedEnv(base, Compose(transform, nav_observation(), LocalOptimumDetector()))
+    return env, transform
+
+
+@pytest.mark.parametrize("n", [1, 8])
+def test_transform_at_reset_and_shapes(n):
+    arena = make_arena(boxes=[(2.0, 0.0, 0.1, 1.0, 0.0)], half=6.0)
+    env, _ = ltp_env(arena, (-3.0, 0.0, 0.0), (4.0, 0.0), n=n)
+    for td in (env.reset(), env.rand_step(env.reset())["next"]):
+        ltp = td["ltp"]
+        assert ltp["candidates"].shape == (n, 10, 2) and ltp["scores"].shape == (n, 10)
+        assert ltp["shown"].shape == (n, 10) and ltp["selected"].shape == (n, 2)
+        for key in ("engaged", "count", "human", "override"):
+            assert ltp[key].shape == (n, 1), key
+        assert td["observation"].shape == (n, 24)
+    td = env.reset()
+    # the goal is 7 m away behind a wall: an LTP drives, and the policy sees it
+    assert td["ltp", "engaged"].all() and (td["ltp", "count"] > 0).all()
+    expected = goal_polar(td["pose"], td["ltp", "selected"])
+    torch.testing.assert_close(td["nav", "goal_polar"], expected)
+    torch.testing.assert_close(td["observation"][:, 20:22], expected)
+    torch.testing.assert_close(td["ltp", "global_goal_polar"],
+                               goal_polar(td["pose"], td["goal_xy"]))
+    # the shown list is sorted by H and its best is the selected point
+    shown = td["ltp", "scores"][td["ltp", "shown"]].reshape(n, -1)
+    assert (shown[:, 1:] >= shown[:, :-1]).all()
+    torch.testing.assert_close(td["ltp", "candidates"][:, 0], td["ltp", "selected"])
+
+
+def test_near_goal_in_sight_drives_to_the_goal_itself():
+    env, _ = ltp_env(make_arena(half=6.0), (0.0, 0.0, 0.0), (2.0, 0.5))
+    td = env.reset()
+    assert not td["ltp", "engaged"].any()
+    torch.testing.assert_close(td["nav", "goal_polar"], td["ltp", "global_goal_polar"])
+
+
+def test_key_press_selects_the_candidate_shown_as_that_number_next_step():
+    arena = make_arena(boxes=[(2.0, 0.0, 0.1, 1.0, 0.0)], half=6.0)
+    env, _ = ltp_env(arena, (-3.0, 0.0, 0.0), (4.0, 0.0))
+    td = env.reset()
+    shown = td["ltp", "candidates"][0].clone()
+    assert td["ltp", "shown"][0, 3]
+    td["action"] = torch.tensor([[-1.0, 0.0]])  # stand still
+    td["human", "ltp_choice"] = torch.tensor([[3]])
+    out = env.step(td)["next"]
+    torch.testing.assert_close(out["ltp", "selected"][0], shown[3])
+    assert out["ltp", "human"].all() and out["ltp", "override"].all()
+    # the choice stays in force without further presses
+    out["action"] = torch.tensor([[-1.0, 0.0]])
+    out["human", "ltp_choice"] = torch.tensor([[-1]])
+    again = env.step(out)["next"]
+    torch.testing.assert_close(again["ltp", "selected"][0], shown[3])
+    assert again["ltp", "human"].all()
+
+
+def test_removal_rules_visited_blocked_and_unreachable():
+    arena = make_arena(boxes=[(2.0, 0.0, 0.1, 1.0, 0.0)], half=6.0)
+    env, ltp = ltp_env(arena, (-3.0, 0.0, 0.0), (4.0, 0.0), config=LTPConfig(step_budget=3))
+    td = env.reset()
+    memory = ltp.memory
+    free = int(torch.nonzero(~memory.valid[0])[0])
+    # plant two points: one under the robot (visited), one on the seen wall (blocked)
+    memory.xy[0, free] = torch.tensor([-3.1, 0.0])
+    memory.xy[0, free + 1] = torch.tensor([1.85, 0.3])
+    memory.valid[0, free:free + 2] = True
+    selected = td["ltp", "selected"][0].clone()
+    still = ConstantPolicy((-1.0, 0.0))  # v = 0, omega = 0: the robot never moves
+    out = env.rollout(5, still, auto_reset=False, tensordict=td)
+    # planted points were removed at the first step; nothing new near them came back
+    stored = memory.xy[0][memory.valid[0]]
+    assert torch.linalg.vector_norm(stored - torch.tensor([-3.0, 0.0]), dim=-1).min() >= 0.5
+    assert torch.linalg.vector_norm(stored - torch.tensor([1.85, 0.3]), dim=-1).min() > 0.4
+    # the selected point was not reached in 3 steps: removed, another one is selected
+    picks = out["next", "ltp", "selected"][0]
+    assert torch.allclose(picks[0], selected) and not torch.allclose(picks[-1], selected)
+    assert (torch.linalg.vector_norm(stored - selected, dim=-1) > 1e-6).all()
+
+
+def test_simulated_operator_presses_the_lowest_cost_to_go_candidate():
+    from hmrl.human import HMCDMFusion, HumanInput, MachineWeight, SimulatedOperator
+    from hmrl.human.operators import SimulatedOperatorConfig
+
+    # a U-trap open to the left; the goal lies behind its closed end
+    arena = make_arena(boxes=[(1.0, 0.0, 0.1, 1.5, 0.0), (0.0, 1.5, 1.0, 0.1, 0.0),
+                              (0.0, -1.5, 1.0, 0.1, 0.0)], half=6.0)
+    operator = SimulatedOperator(SimulatedOperatorConfig(
+        map="true", bout_probability=0.0, alert_response=0.0, ltp_guidance=True,
+        ltp_decision_every=1, ltp_error_rate=0.0))
+    weight = MachineWeight()
+    base = fixed_env(arena, (-0.3, 0.0, math.pi), (4.0, 0.0))  # looking out of the trap
+    transform = LTPGoal(LTPConfig(enabled=True))
+    env = TransformedEnv(base, Compose(transform, nav_observation(), LocalOptimumDetector(),
+                                       HMCDMFusion(weight), HumanInput(operator, weight)))
+    td = env.reset()
+    td["action"] = torch.tensor([[-1.0, 0.0]])
+    out = env.step(td)["next"]
+    shown = td["ltp", "candidates"][0][td["ltp", "shown"][0]].double().numpy()
+    assert len(shown) >= 2
+    field, origin, shape = operator._true_field(0)
+    cost = [field[operator._cell(p, origin, shape)] for p in shown]
+    best = shown[int(np.argmin(cost))]
+    # the heuristic's pick is not the operator's here: the key press overrides it
+    np.testing.assert_allclose(out["ltp", "selected"][0].double().numpy(), best, atol=1e-5)
+    assert not np.allclose(td["ltp", "selected"][0].double().numpy(), best)
+    assert out["ltp", "pressed"].all() and out["ltp", "human"].all()
+    assert out["ltp", "override"].all()
+
+
+def test_evaluation_reports_ltp_use():
+    from hmrl.envs import EnvConfig
+    from hmrl.evaluation import evaluate
+    from hmrl.policies import GapFollowerPolicy
+
+    result = evaluate(GapFollowerPolicy(), EnvConfig(), epochs=1, episodes_per_epoch=3,
+                      num_robots=3, seed=0, ltp=LTPConfig(enabled=True))
+    summary = result.summary
+    assert 0.0 < summary["ltp_share"] <= 1.0
+    assert summary["ltp_human_share"] == 0.0 and summary["ltp_presses"] == 0.0
+    assert {"ltp_share", "ltp_presses"} <= set(result.episodes[0])
