@@ -28,6 +28,7 @@ from hmrl.human.transforms import (
     HumanInput,
     MachineWeight,
     alert_detector,
+    executed_action_postproc,
     store_executed_action,
 )
 
@@ -51,6 +52,7 @@ __all__ = [
     "add_human_transforms",
     "alert_detector",
     "cost_to_go",
+    "executed_action_postproc",
     "make_operator",
     "make_weight",
     "store_executed_action",

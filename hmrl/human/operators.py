@@ -56,7 +56,7 @@ class NullOperator:
     """Nobody there: never active."""
 
     def bind(self, env) -> None:
-        self.num_robots = env.num_robots
+        pass
 
     def reset(self, robots: np.ndarray) -> None:
         pass

@@ -19,9 +19,12 @@ them back at the root: ``"action"`` = executed (fused) action, ``("machine", "ac
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 import torch
 from tensordict import TensorDictBase
+from tensordict.utils import NestedKey
 from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import Transform
 
@@ -36,6 +39,7 @@ __all__ = [
     "HumanInput",
     "MachineWeight",
     "alert_detector",
+    "executed_action_postproc",
     "store_executed_action",
 ]
 
@@ -45,10 +49,12 @@ HMCDM_KEYS = (("machine", "action"), ("human", "action"), ("human", "active"), "
 
 class MachineWeight:
     """w_m per robot: ``constant`` (paper: 0.5), ``linear`` decay over training frames, or
-    ``adaptive`` to the surroundings (lower near obstacles, from the nearest lidar sector)."""
+    ``adaptive`` to the surroundings (lower near obstacles, from the smallest value under
+    ``clearance_key``, m)."""
 
     def __init__(self, kind: str = "constant", w_m: float = 0.5, w_end: float = 0.9,
-                 decay_frames: int = 200_000, near: float = 0.5, far: float = 2.0) -> None:
+                 decay_frames: int = 200_000, near: float = 0.5, far: float = 2.0,
+                 clearance_key: NestedKey = ("nav", "sectors")) -> None:
         if kind not in ("constant", "linear", "adaptive"):
             raise ValueError(f"w_m schedule must be constant, linear or adaptive, got {kind!r}")
         for name, value in (("w_m", w_m), ("w_end", w_end)):
@@ -58,6 +64,7 @@ class MachineWeight:
             raise ValueError("fusion: adaptive w_m needs 0 <= near < far (m)")
         self.kind, self.w_m, self.w_end = kind, w_m, w_end
         self.decay_frames, self.near, self.far = decay_frames, near, far
+        self.clearance_key = clearance_key
         self.frames = 0
 
     def step(self, frames: int) -> None:
@@ -66,7 +73,7 @@ class MachineWeight:
     def __call__(self, tensordict: TensorDictBase) -> torch.Tensor:
         n = tensordict.batch_size[0]
         if self.kind == "adaptive":
-            clearance = tensordict.get(("nav", "sectors")).amin(-1, keepdim=True)
+            clearance = tensordict.get(self.clearance_key).amin(-1, keepdim=True)
             return adaptive_weight(clearance, self.w_m, self.w_end, self.near, self.far)
         w = self.w_m if self.kind == "constant" else linear_weight(
             self.frames, self.w_m, self.w_end, self.decay_frames)
@@ -74,13 +81,27 @@ class MachineWeight:
 
 
 class HumanInput(Transform):
-    """Asks the operator every step (never blocking) and writes ``("human", "action")``
-    (actor space [-1, 1]^2) and ``("human", "active")`` [N, 1] for the fusion."""
+    """Asks the operator every step (never blocking) and writes ``human_action_key`` (actor
+    space [-1, 1]^d), ``human_active_key`` [N, 1] and ``choice_key`` [N, 1] (an LTP number,
+    -1 = none) for the fusion and the LTP transform.
 
-    def __init__(self, operator: Operator, weight: MachineWeight) -> None:
+    The operator answers in physical units; ``to_actor`` maps them to actor space (default:
+    the inverse of Eq. (2) with the base env's ``config.robot`` v_max and w_max; pass
+    ``lambda a: a`` for an env whose operator already speaks actor space).
+    """
+
+    def __init__(self, operator: Operator, weight: MachineWeight,
+                 to_actor: Callable[[torch.Tensor], torch.Tensor] | None = None,
+                 action_key: NestedKey = "action",
+                 human_action_key: NestedKey = ("human", "action"),
+                 human_active_key: NestedKey = ("human", "active"),
+                 choice_key: NestedKey = ("human", "ltp_choice")) -> None:
         super().__init__(in_keys=[], out_keys=[])
         self.operator = operator
         self.weight = weight
+        self.to_actor = to_actor
+        self.action_key, self.human_action_key = action_key, human_action_key
+        self.human_active_key, self.choice_key = human_active_key, choice_key
         self._bound = False
         self.last_ltp_choice: torch.Tensor | None = None
 
@@ -92,21 +113,30 @@ class HumanInput(Transform):
         if not self._bound:
             self.operator.bind(base)
             self._bound = True
+        n = tensordict_reset.batch_size[0]
         mask = None if tensordict is None else tensordict.get("_reset", None)
-        robots = np.arange(base.num_robots) if mask is None else \
-            np.flatnonzero(mask.reshape(-1).numpy())
+        robots = np.arange(n) if mask is None else np.flatnonzero(mask.reshape(-1).numpy())
         self.operator.reset(robots)
         return tensordict_reset
 
+    def _actor_space(self, command: torch.Tensor) -> torch.Tensor:
+        if self.to_actor is not None:
+            return self.to_actor(command)
+        robot = self._base().config.robot
+        return velocity_to_action(command, robot.v_max, robot.w_max).clamp(-1, 1)
+
     def _inv_call(self, tensordict: TensorDictBase) -> TensorDictBase:
-        base = self._base()
-        machine = tensordict.get("action")
+        machine = tensordict.get(self.action_key)
         command = self.operator.command(tensordict, machine, self.weight(tensordict))
-        robot = base.config.robot
-        tensordict.set(("human", "action"),
-                       velocity_to_action(command.action, robot.v_max, robot.w_max).clamp(-1, 1))
-        tensordict.set(("human", "active"), command.active.reshape(-1, 1))
-        tensordict.set(("human", "ltp_choice"), command.ltp_choice.reshape(-1, 1))
+        human = self._actor_space(command.action).to(machine.dtype)
+        if human.shape != machine.shape:
+            raise ValueError(f"HumanInput: the operator's action has shape {tuple(human.shape)}"
+                             f", the machine's {tuple(machine.shape)}")
+        if not torch.isfinite(human).all():
+            raise ValueError("HumanInput: the operator's action contains NaN or inf")
+        tensordict.set(self.human_action_key, human)
+        tensordict.set(self.human_active_key, command.active.reshape(-1, 1))
+        tensordict.set(self.choice_key, command.ltp_choice.reshape(-1, 1))
         self.last_ltp_choice = command.ltp_choice
         return tensordict
 
@@ -114,77 +144,112 @@ class HumanInput(Transform):
 class HMCDMFusion(Transform):
     """``a = w_m a_m + (1 - w_m) a_h`` where the human is active, a_m elsewhere.
 
-    ``mode="human_only"`` executes a_h always (the paper's Human strategy).
+    ``mode="human_only"`` executes a_h always (the paper's Human strategy). Reads the policy's
+    ``action_key`` and the human's ``human_action_key`` / ``human_active_key``; writes the
+    fused action to ``action_key`` (what the env executes), a_m to ``machine_action_key`` and
+    w_m to ``w_m_key``, and a copy of all of it under ``("next", record_key)`` for
+    :func:`executed_action_postproc`.
     """
 
-    def __init__(self, weight: MachineWeight, mode: str = "fuse") -> None:
+    def __init__(self, weight: MachineWeight, mode: str = "fuse",
+                 action_key: NestedKey = "action",
+                 machine_action_key: NestedKey = ("machine", "action"),
+                 human_action_key: NestedKey = ("human", "action"),
+                 human_active_key: NestedKey = ("human", "active"),
+                 w_m_key: NestedKey = "w_m", record_key: str = "hmcdm") -> None:
         if mode not in ("fuse", "human_only"):
             raise ValueError(f"fusion mode must be 'fuse' or 'human_only', got {mode!r}")
         super().__init__(in_keys=[], out_keys=[])
         self.weight = weight
         self.mode = mode
+        self.action_key, self.machine_action_key = action_key, machine_action_key
+        self.human_action_key, self.human_active_key = human_action_key, human_active_key
+        self.w_m_key, self.record_key = w_m_key, record_key
 
     def _inv_call(self, tensordict: TensorDictBase) -> TensorDictBase:
-        machine = tensordict.get("action")
-        human = tensordict.get(("human", "action"))
-        active = tensordict.get(("human", "active"))
+        machine = tensordict.get(self.action_key)
+        human = tensordict.get(self.human_action_key)
+        active = tensordict.get(self.human_active_key)
         if self.mode == "human_only":
             w_m = torch.zeros_like(machine[..., :1])
             active = torch.ones_like(active)
         else:
             w_m = self.weight(tensordict).to(machine.dtype)
         fused = fuse_actions(machine, human, w_m, active)
-        tensordict.set(("machine", "action"), machine)
-        tensordict.set("w_m", w_m)
-        tensordict.set(("human", "active"), active)
-        tensordict.set("action", fused)
+        tensordict.set(self.machine_action_key, machine)
+        tensordict.set(self.w_m_key, w_m)
+        tensordict.set(self.human_active_key, active)
+        tensordict.set(self.action_key, fused)
         return tensordict
 
     def _step(self, tensordict: TensorDictBase, next_tensordict: TensorDictBase
               ) -> TensorDictBase:
         record = {
-            "action": tensordict.get("action"),
-            "machine_action": tensordict.get(("machine", "action")),
-            "human_action": tensordict.get(("human", "action")),
-            "human_active": tensordict.get(("human", "active")),
-            "w_m": tensordict.get("w_m"),
+            "action": tensordict.get(self.action_key),
+            "machine_action": tensordict.get(self.machine_action_key),
+            "human_action": tensordict.get(self.human_action_key),
+            "human_active": tensordict.get(self.human_active_key),
+            "w_m": tensordict.get(self.w_m_key),
         }
         for key, value in record.items():
-            next_tensordict.set(("hmcdm", key), value)
+            next_tensordict.set((self.record_key, key), value)
         return next_tensordict
+
+    def _action_spec(self, n: int):
+        """The env's action spec (actor-space bounds) or, without a parent, [-1, 1]^2."""
+        spec = getattr(self.parent, "full_action_spec", None) if self.parent else None
+        if spec is not None and self.action_key in spec.keys(True):
+            return spec[self.action_key].clone()
+        return Bounded(-1.0, 1.0, shape=(n, 2))
+
+    def _action_dim(self) -> int:
+        return self._action_spec(1).shape[-1]
 
     def _reset(self, tensordict, tensordict_reset):
         n = tensordict_reset.batch_size[0]
-        for key, value in _blank_record(n).items():
-            tensordict_reset.set(("hmcdm", key), value)
+        for key, value in _blank_record(n, self._action_dim()).items():
+            tensordict_reset.set((self.record_key, key), value)
         return tensordict_reset
 
     def transform_observation_spec(self, observation_spec: Composite) -> Composite:
         n = observation_spec.shape[0]
-        act = Bounded(-1.0, 1.0, shape=(n, 2))
-        observation_spec["hmcdm"] = Composite(
+        act = self._action_spec(n)
+        observation_spec[self.record_key] = Composite(
             action=act.clone(), machine_action=act.clone(), human_action=act.clone(),
             human_active=Categorical(2, shape=(n, 1), dtype=torch.bool),
             w_m=Unbounded(shape=(n, 1)), shape=(n,))
         return observation_spec
 
 
-def _blank_record(n: int) -> dict[str, torch.Tensor]:
-    return {"action": torch.zeros(n, 2), "machine_action": torch.zeros(n, 2),
-            "human_action": torch.zeros(n, 2), "human_active": torch.zeros(n, 1, dtype=torch.bool),
-            "w_m": torch.ones(n, 1)}
+def _blank_record(n: int, d: int = 2) -> dict[str, torch.Tensor]:
+    return {"action": torch.zeros(n, d), "machine_action": torch.zeros(n, d),
+            "human_action": torch.zeros(n, d),
+            "human_active": torch.zeros(n, 1, dtype=torch.bool), "w_m": torch.ones(n, 1)}
 
 
-def store_executed_action(data: TensorDictBase) -> TensorDictBase:
-    """Collector ``postproc``: the executed (fused) action becomes the stored ``"action"``;
-    a_m, a_h, the flag and w_m are kept beside it (see the module docstring)."""
-    rec = data.get(("next", "hmcdm"))
-    data.set(("machine", "action"), rec.get("machine_action"))
-    data.set("action", rec.get("action"))
-    data.set(("human", "action"), rec.get("human_action"))
-    data.set(("human", "active"), rec.get("human_active"))
-    data.set("w_m", rec.get("w_m"))
-    return data
+def executed_action_postproc(record_key: str = "hmcdm", action_key: NestedKey = "action",
+                             machine_action_key: NestedKey = ("machine", "action"),
+                             human_action_key: NestedKey = ("human", "action"),
+                             human_active_key: NestedKey = ("human", "active"),
+                             w_m_key: NestedKey = "w_m") -> Callable:
+    """A collector ``postproc`` that makes the executed (fused) action the stored
+    ``action_key`` and keeps a_m, a_h, the flag and w_m beside it (keys as in
+    :class:`HMCDMFusion`)."""
+
+    def postproc(data: TensorDictBase) -> TensorDictBase:
+        rec = data.get(("next", record_key))
+        data.set(machine_action_key, rec.get("machine_action"))
+        data.set(action_key, rec.get("action"))
+        data.set(human_action_key, rec.get("human_action"))
+        data.set(human_active_key, rec.get("human_active"))
+        data.set(w_m_key, rec.get("w_m"))
+        return data
+
+    return postproc
+
+
+#: The default-keys postproc: ``Collector(..., postproc=store_executed_action)``.
+store_executed_action = executed_action_postproc()
 
 
 def alert_detector(window: int = 30, min_displacement: float = 0.2) -> LocalOptimumDetector:
