@@ -1,0 +1,130 @@
+"""The paper's figures from logged runs (matplotlib, headless). Every function writes
+``<out>.png`` and ``<out>.svg`` and returns the two paths.
+
+- :func:`training_curves` — Fig. 8: training episode return, max Q and mean Q vs frames;
+- :func:`episode_returns` — Figs. 9 and 11: EMA-smoothed evaluation episode returns per model;
+- :func:`epoch_metrics` — Figs. 10 and 13: box plot of per-epoch success rates and per-epoch
+  successes, collisions and local-optimum counts (EMA-smoothed);
+- :func:`trajectory` — Fig. 12: one episode with start, goal, obstacles and the LTPs driven to.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from hmrl.reporting import ema, read_csv  # noqa: E402
+
+__all__ = ["epoch_metrics", "episode_returns", "training_curves", "trajectory"]
+
+
+def _save(fig, out: str | Path) -> tuple[Path, Path]:
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    paths = out.with_suffix(".png"), out.with_suffix(".svg")
+    for p in paths:
+        fig.savefig(p, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    return paths
+
+
+def _finite(xs, ys):
+    pairs = [(x, y) for x, y in zip(xs, ys, strict=True)
+             if isinstance(y, (int, float)) and math.isfinite(y)]
+    return [p[0] for p in pairs], [p[1] for p in pairs]
+
+
+def training_curves(runs: dict[str, str | Path], out: str | Path) -> tuple[Path, Path]:
+    """Fig. 8 from ``metrics.csv`` files: ``runs`` maps a label to a run folder or CSV."""
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
+    for label, path in runs.items():
+        path = Path(path)
+        rows = read_csv(path / "metrics.csv" if path.is_dir() else path)
+        frames = [r["frames"] for r in rows]
+        for ax, key, title in zip(axes, ("episode_return", "q_max", "q_mean"),
+                                  ("training episode return", "max Q", "mean Q"), strict=True):
+            x, y = _finite(frames, [r[key] for r in rows])
+            ax.plot(x, y, label=label)
+            ax.set_title(title)
+            ax.set_xlabel("env frames")
+    axes[0].legend()
+    return _save(fig, out)
+
+
+def episode_returns(evals: dict[str, str | Path], out: str | Path, alpha: float = 0.05
+                    ) -> tuple[Path, Path]:
+    """Figs. 9/11 from ``episodes.csv`` of ``hmrl-eval`` folders (label -> folder)."""
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for label, folder in evals.items():
+        rows = read_csv(Path(folder) / "episodes.csv")
+        ax.plot([r["episode"] for r in rows], ema([r["return"] for r in rows], alpha),
+                label=label)
+    ax.set_xlabel("evaluation episode")
+    ax.set_ylabel(f"return (EMA, alpha {alpha})")
+    ax.legend()
+    return _save(fig, out)
+
+
+def epoch_metrics(evals: dict[str, str | Path], out: str | Path, alpha: float = 0.3
+                  ) -> tuple[Path, Path]:
+    """Figs. 10/13 from ``epochs.csv``: (a) box plot of per-epoch success rate, (b-d) per-epoch
+    successes, collisions and local-optimum episodes (EMA)."""
+    data = {label: read_csv(Path(folder) / "epochs.csv") for label, folder in evals.items()}
+    fig, axes = plt.subplots(1, 4, figsize=(16, 3.8))
+    axes[0].boxplot([[r["success_rate"] for r in rows] for rows in data.values()])
+    axes[0].set_xticks(range(1, len(data) + 1), list(data), rotation=30, ha="right")
+    axes[0].set_title("(a) success rate per epoch")
+    for ax, key, title in zip(axes[1:], ("successes", "collisions", "local_optima"),
+                              ("(b) successes", "(c) collisions", "(d) local optima"),
+                              strict=True):
+        for label, rows in data.items():
+            ax.plot([r["epoch"] for r in rows], ema([r[key] for r in rows], alpha),
+                    label=label)
+        ax.set_title(f"{title} per epoch (EMA)")
+        ax.set_xlabel("epoch")
+    axes[1].legend()
+    return _save(fig, out)
+
+
+def trajectory(arena, poses, goal, out: str | Path, ltps=None, candidates=None,
+               robot_radius: float = 0.2, title: str | None = None) -> tuple[Path, Path]:
+    """Fig. 12: obstacles, the path (``poses`` [T, 3] world frame), start, goal, the LTPs
+    driven to (``ltps`` [K, 2]) and optionally all candidates ever stored ([M, 2])."""
+    import numpy as np
+    from matplotlib.patches import Circle, Polygon
+
+    fig, ax = plt.subplots(figsize=(5.5, 5.5))
+    for cx, cy, hx, hy, yaw in arena.boxes:
+        c, s = math.cos(yaw), math.sin(yaw)
+        corners = [(cx + c * dx - s * dy, cy + s * dx + c * dy)
+                   for dx, dy in ((-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy))]
+        ax.add_patch(Polygon(corners, color="0.25"))
+    for cx, cy, r in arena.cylinders:
+        ax.add_patch(Circle((cx, cy), r, color="0.25"))
+    poses = np.asarray(poses)
+    if candidates is not None and len(candidates):
+        cand = np.asarray(candidates)
+        ax.scatter(cand[:, 0], cand[:, 1], s=8, color="0.7", label="SLTP candidates")
+    ax.plot(poses[:, 0], poses[:, 1], color="tab:blue", label="path")
+    if ltps is not None and len(ltps):
+        pts = np.asarray(ltps)
+        ax.scatter(pts[:, 0], pts[:, 1], marker="D", s=28, color="tab:purple",
+                   label="LTPs driven to")
+    ax.scatter(*poses[0, :2], s=60, color="tab:green", label="start", zorder=3)
+    ax.scatter(*goal, marker="*", s=200, color="tab:red", label="goal", zorder=3)
+    ax.add_patch(Circle(tuple(poses[-1, :2]), robot_radius, fill=False, color="tab:blue"))
+    xmin, ymin, xmax, ymax = arena.bounds
+    ax.set_xlim(xmin, xmax)
+    ax.set_ylim(ymin, ymax)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    if title:
+        ax.set_title(title)
+    ax.legend(loc="upper right", fontsize=7)
+    return _save(fig, out)

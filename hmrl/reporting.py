@@ -1,0 +1,212 @@
+"""Aggregate logged runs into tables and figures (used by ``scripts/report.py`` and
+``scripts/plot.py``).
+
+A results folder holds one sub-folder per run, named ``<label>_seed<k>`` (or any name: then it
+is its own label), each with optional ``metrics.csv`` (training log) and ``eval_<arena>/``
+folders written by ``hmrl-eval`` (``summary.json``, ``epochs.csv``, ``episodes.csv``).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import re
+import statistics
+from dataclasses import dataclass, field
+from pathlib import Path
+
+__all__ = [
+    "PAPER_SUCCESS",
+    "EvalRecord",
+    "Row",
+    "aggregate",
+    "ema",
+    "load_evaluations",
+    "markdown_table",
+    "mean_ci",
+    "read_csv",
+    "wilson_interval",
+    "write_between_markers",
+]
+
+#: The paper's success rates (Figs. 10 and 13, 5,000 episodes each), for reference columns.
+PAPER_SUCCESS = {"basic_drl": 77.58, "hmcdm": 83.5, "ltp_drl": 87.14, "hmdrl": 93.26,
+                 "human_only": 62.2}
+
+_SEED = re.compile(r"^(?P<label>.+)_seed(?P<seed>\d+)$")
+# two-sided 95 % Student t quantiles for 1..30 degrees of freedom
+_T95 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
+        2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
+        2.060, 2.056, 2.052, 2.048, 2.045, 2.042]
+
+
+def read_csv(path: str | Path) -> list[dict]:
+    """Rows of a CSV file with numbers converted (float, or int where integral text)."""
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    return [{k: _number(v) for k, v in row.items()} for row in rows]
+
+
+def _number(text: str):
+    if text in ("True", "False"):
+        return text == "True"
+    try:
+        return int(text)
+    except ValueError:
+        try:
+            return float(text)
+        except ValueError:
+            return text
+
+
+def ema(values, alpha: float = 0.1) -> list[float]:
+    """Exponential moving average (the paper's smoothing of Figs. 9, 11, 13)."""
+    if not 0 < alpha <= 1:
+        raise ValueError(f"EMA alpha must be in (0, 1], got {alpha}")
+    out, acc = [], None
+    for v in values:
+        acc = v if acc is None else alpha * v + (1 - alpha) * acc
+        out.append(acc)
+    return out
+
+
+def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
+    """95 % Wilson score interval of a binomial proportion."""
+    if n <= 0:
+        raise ValueError("wilson_interval needs n > 0")
+    p = successes / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return centre - half, centre + half
+
+
+def mean_ci(values: list[float]) -> tuple[float, float, float]:
+    """Mean and 95 % Student-t interval over seeds (the interval is the mean when n = 1)."""
+    n = len(values)
+    if n == 0:
+        raise ValueError("mean_ci needs at least one value")
+    mean = statistics.fmean(values)
+    if n == 1:
+        return mean, mean, mean
+    t = _T95[min(n - 1, len(_T95)) - 1]
+    half = t * statistics.stdev(values) / math.sqrt(n)
+    return mean, mean - half, mean + half
+
+
+@dataclass
+class EvalRecord:
+    """One ``hmrl-eval`` output folder."""
+
+    label: str
+    seed: int | None
+    arena: str
+    path: Path
+    summary: dict
+
+
+def load_evaluations(results: str | Path) -> list[EvalRecord]:
+    """Every ``<run>/eval_<arena>/summary.json`` under ``results``, sorted by label, arena."""
+    records = []
+    for summary in sorted(Path(results).glob("*/eval_*/summary.json")):
+        run, arena = summary.parent.parent.name, summary.parent.name[len("eval_"):]
+        match = _SEED.match(run)
+        label, seed = (match["label"], int(match["seed"])) if match else (run, None)
+        try:
+            data = json.loads(summary.read_text())
+        except json.JSONDecodeError as err:
+            raise ValueError(f"{summary}: not valid JSON ({err})") from None
+        for key in ("episodes", "success_rate", "collision_rate"):
+            if key not in data:
+                raise ValueError(f"{summary}: missing {key!r}")
+        records.append(EvalRecord(label, seed, arena, summary.parent, data))
+    return records
+
+
+@dataclass
+class Row:
+    """One (label, arena) line of the comparison table."""
+
+    label: str
+    arena: str
+    seeds: int
+    episodes: int
+    success: tuple[float, float, float]  # mean, low, high (fractions)
+    ci: str  # "seeds" (Student t over seeds) or "episodes" (Wilson, one seed)
+    collision: float
+    local_optimum: float  # share of episodes flagged stuck at least once
+    extra: dict = field(default_factory=dict)
+
+
+def aggregate(records: list[EvalRecord]) -> list[Row]:
+    """Group evaluations by (label, arena); mean and 95 % interval over seeds (Wilson over
+    episodes when there is only one)."""
+    groups: dict[tuple[str, str], list[EvalRecord]] = {}
+    for r in records:
+        groups.setdefault((r.label, r.arena), []).append(r)
+    rows = []
+    for (label, arena), rs in sorted(groups.items()):
+        rates = [r.summary["success_rate"] for r in rs]
+        episodes = sum(int(r.summary["episodes"]) for r in rs)
+        if len(rs) == 1:
+            n = int(rs[0].summary["episodes"])
+            low, high = wilson_interval(round(rates[0] * n), n)
+            success, ci = (rates[0], low, high), "episodes"
+        else:
+            success, ci = mean_ci(rates), "seeds"
+        extra = {}
+        for key in ("takeover_rate", "ltp_share", "ltp_human_share", "ltp_presses"):
+            if all(key in r.summary for r in rs):
+                extra[key] = statistics.fmean(r.summary[key] for r in rs)
+        rows.append(Row(
+            label, arena, len(rs), episodes, success, ci,
+            statistics.fmean(r.summary["collision_rate"] for r in rs),
+            statistics.fmean(r.summary.get("local_optimum_episodes", 0) / r.summary["episodes"]
+                             for r in rs),
+            extra))
+    return rows
+
+
+def paper_reference(label: str) -> float | None:
+    """The paper's success rate for a label that starts with one of its model names."""
+    for name in sorted(PAPER_SUCCESS, key=len, reverse=True):
+        if label == name or label.startswith(name + "_"):
+            return PAPER_SUCCESS[name]
+    return None
+
+
+def markdown_table(rows: list[Row], arenas: list[str] | None = None) -> str:
+    """The comparison table (percentages; 95 % intervals)."""
+    lines = ["| model | arena | seeds | episodes | success % [95 % CI] | collisions % | "
+             "local-optimum episodes % | takeover % | LTP: human in force % | paper success % |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for row in rows:
+        if arenas and row.arena not in arenas:
+            continue
+        mean, low, high = (100 * v for v in row.success)
+        paper = paper_reference(row.label)
+        take = row.extra.get("takeover_rate")
+        human = row.extra.get("ltp_human_share")
+        lines.append(
+            f"| {row.label} | {row.arena} | {row.seeds} | {row.episodes} | "
+            f"{mean:.1f} [{low:.1f}, {high:.1f}] ({row.ci}) | {100 * row.collision:.1f} | "
+            f"{100 * row.local_optimum:.1f} | {'' if take is None else f'{100 * take:.1f}'} | "
+            f"{'' if human is None else f'{100 * human:.1f}'} | "
+            f"{'' if paper is None else f'{paper:.2f}'} |")
+    return "\n".join(lines) + "\n"
+
+
+def write_between_markers(path: str | Path, text: str, name: str = "report") -> None:
+    """Replace what lies between ``<!-- name:start -->`` and ``<!-- name:end -->`` in a file
+    (appending both markers when they are missing)."""
+    path = Path(path)
+    start, end = f"<!-- {name}:start -->", f"<!-- {name}:end -->"
+    old = path.read_text() if path.exists() else ""
+    block = f"{start}\n{text.rstrip()}\n{end}"
+    if start in old and end in old:
+        head, rest = old.split(start, 1)
+        _, tail = rest.split(end, 1)
+        new = head + block + tail
+    else:
+        new = old.rstrip() + ("\n\n" if old else "") + block + "\n"
+    path.write_text(new)

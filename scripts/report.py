@@ -1,0 +1,46 @@
+"""Aggregate every evaluation under a results folder into the comparison table.
+
+Reads ``<results>/<label>_seed<k>/eval_<arena>/summary.json`` (written by ``hmrl-eval``),
+groups by label and arena, and prints a markdown table: mean success over seeds with a 95 %
+Student-t interval (a 95 % Wilson interval over episodes when a label has one seed),
+collisions, local-optimum episodes, takeover rate, the LTP human share and the paper's figure.
+With ``--write`` the table replaces the block between ``<!-- report:start -->`` and
+``<!-- report:end -->`` in that file.
+
+Run: ``python scripts/report.py [--results docs/results] [--arena standard trap_field]
+[--write docs/results.md]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+
+def main(argv: list[str] | None = None) -> int:
+    from hmrl.reporting import aggregate, load_evaluations, markdown_table, write_between_markers
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--results", default="docs/results")
+    parser.add_argument("--arena", nargs="*", default=None, help="only these arenas")
+    parser.add_argument("--label", nargs="*", default=None, help="only these labels (order kept)")
+    parser.add_argument("--write", default=None, help="markdown file to update")
+    args = parser.parse_args(argv)
+    records = load_evaluations(args.results)
+    if not records:
+        print(f"report: no evaluations under {args.results}", file=sys.stderr)
+        return 1
+    rows = aggregate(records)
+    if args.label:
+        order = {label: i for i, label in enumerate(args.label)}
+        rows = sorted((r for r in rows if r.label in order),
+                      key=lambda r: (r.arena, order[r.label]))
+    table = markdown_table(rows, args.arena)
+    print(table)
+    if args.write:
+        write_between_markers(args.write, table)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

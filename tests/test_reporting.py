@@ -1,0 +1,105 @@
+"""report.py and plot.py on tiny logged runs made here."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from hmrl.reporting import aggregate, ema, load_evaluations, mean_ci, wilson_interval
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def fake_eval(folder: Path, outcomes: list[str], per_epoch: int = 2) -> None:
+    folder.mkdir(parents=True)
+    episodes = [{"episode": j, "epoch": j // per_epoch, "outcome": o, "stuck": o == "timeout",
+                 "steps": 10 + j, "return": 100.0 if o == "success" else -100.0,
+                 "path_length": 1.0} for j, o in enumerate(outcomes)]
+    epochs = []
+    for e in range(len(outcomes) // per_epoch):
+        eps = [x for x in episodes if x["epoch"] == e]
+        epochs.append({"epoch": e, "episodes": len(eps),
+                       "successes": sum(x["outcome"] == "success" for x in eps),
+                       "collisions": sum(x["outcome"] == "collision" for x in eps),
+                       "timeouts": sum(x["outcome"] == "timeout" for x in eps),
+                       "success_rate": sum(x["outcome"] == "success" for x in eps) / len(eps),
+                       "average_reward": 0.0, "local_optima": sum(x["stuck"] for x in eps)})
+    for name, rows in (("episodes.csv", episodes), ("epochs.csv", epochs)):
+        with open(folder / name, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(rows[0]))
+            w.writeheader()
+            w.writerows(rows)
+    n = len(outcomes)
+    (folder / "summary.json").write_text(json.dumps({
+        "episodes": n, "success_rate": outcomes.count("success") / n,
+        "collision_rate": outcomes.count("collision") / n,
+        "local_optimum_episodes": outcomes.count("timeout"), "takeover_rate": 0.25}))
+
+
+def fake_training(folder: Path) -> None:
+    folder.mkdir(parents=True, exist_ok=True)
+    with open(folder / "metrics.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["frames", "episode_return", "q_max", "q_mean"])
+        w.writerows([[256, -100.0, "nan", "nan"], [512, -50.0, 3.0, 1.0], [768, 20.0, 5.0, 2.0]])
+
+
+def test_statistics_by_hand():
+    assert ema([0.0, 10.0, 10.0], 0.5) == [0.0, 5.0, 7.5]
+    low, high = wilson_interval(8, 10)
+    assert low == pytest.approx(0.4902, abs=1e-4) and high == pytest.approx(0.9433, abs=1e-4)
+    mean, lo, hi = mean_ci([0.8, 0.9])
+    half = 12.706 * math.sqrt(0.005) / math.sqrt(2)
+    assert mean == pytest.approx(0.85) and hi - mean == pytest.approx(half)
+
+
+def test_report_aggregates_seeds_and_writes_the_table(tmp_path):
+    fake_eval(tmp_path / "hmcdm_seed0" / "eval_standard", ["success"] * 3 + ["collision"])
+    fake_eval(tmp_path / "hmcdm_seed1" / "eval_standard", ["success"] * 4)
+    fake_eval(tmp_path / "basic_drl_seed0" / "eval_standard",
+              ["success", "collision", "timeout", "success"])
+    rows = {r.label: r for r in aggregate(load_evaluations(tmp_path))}
+    assert rows["hmcdm"].seeds == 2 and rows["hmcdm"].episodes == 8
+    assert rows["hmcdm"].success[0] == pytest.approx(0.875) and rows["hmcdm"].ci == "seeds"
+    assert rows["basic_drl"].ci == "episodes"
+    assert rows["basic_drl"].local_optimum == pytest.approx(0.25)
+    doc = tmp_path / "results.md"
+    doc.write_text("intro\n<!-- report:start -->\nold\n<!-- report:end -->\noutro\n")
+    subprocess.run([sys.executable, str(ROOT / "scripts/report.py"), "--results", str(tmp_path),
+                    "--write", str(doc)], check=True, capture_output=True, cwd=tmp_path)
+    text = doc.read_text()
+    assert text.startswith("intro\n") and text.endswith("outro\n") and "old" not in text
+    hmcdm = next(line for line in text.splitlines() if line.startswith("| hmcdm |"))
+    cells = [c.strip() for c in hmcdm.strip("|").split("|")]
+    assert cells[2:4] == ["2", "8"]
+    assert cells[4].startswith("87.5 [") and cells[4].endswith("(seeds)")
+    assert cells[5] == "12.5" and cells[7] == "25.0" and cells[9] == "83.50"
+
+
+def test_broken_summary_is_named(tmp_path):
+    folder = tmp_path / "x_seed0" / "eval_standard"
+    folder.mkdir(parents=True)
+    (folder / "summary.json").write_text("{not json")
+    with pytest.raises(ValueError, match="summary.json"):
+        load_evaluations(tmp_path)
+
+
+def test_plot_writes_png_and_svg(tmp_path):
+    fake_training(tmp_path / "run")
+    fake_eval(tmp_path / "run" / "eval_standard", ["success", "collision"] * 3)
+    script = str(ROOT / "scripts/plot.py")
+    for args in (["training", f"a={tmp_path / 'run'}"],
+                 ["epochs", f"a={tmp_path / 'run' / 'eval_standard'}"],
+                 ["returns", f"a={tmp_path / 'run' / 'eval_standard'}"]):
+        out = tmp_path / f"fig_{args[0]}"
+        subprocess.run([sys.executable, script, *args, "--out", str(out)], check=True,
+                       capture_output=True, cwd=tmp_path)
+        png, svg = out.with_suffix(".png"), out.with_suffix(".svg")
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 5000
+        assert b"<svg" in svg.read_bytes()[:500]
