@@ -12,6 +12,7 @@ defaults:
   - human: none
   - ltp: none
   - experiment: basic_drl
+  - override hydra/launcher: local
 
 name: ???            # set by the experiment
 seed: 0
@@ -22,9 +23,21 @@ hydra:
     dir: outputs/${name}/seed${seed}
   sweep:
     dir: multirun/${now:%Y-%m-%d_%H-%M-%S}
-    subdir: ${name}_seed${seed}
+    # one folder per job: <name>[_<other overrides>]_seed<k> (report.py groups by the part
+    # before _seed, so seeds of one variant aggregate and variants stay apart)
+    subdir: ${name}${hmrl_suffix:${hydra.job.override_dirname}}_seed${seed}
   # every invocation (first run, resumes) keeps its own record of config and overrides
   output_subdir: .hydra/${now:%Y%m%d-%H%M%S}
   job:
     name: hmrl
     chdir: false
+    config:
+      override_dirname:
+        kv_sep: "="
+        item_sep: ","
+        exclude_keys: [seed, experiment, logger.progress_bar, hydra.sweep.dir, eval.out_dir,
+                       eval.checkpoint, hydra/launcher, hydra.launcher.n_jobs]
+  callbacks:
+    # at the end of a multirun: which jobs failed and why (sweep_report.json in the sweep dir)
+    sweep_report:
+      _target_: hmrl.cli.SweepReport

@@ -28,22 +28,79 @@ def run_config(cfg) -> "RunConfig":  # noqa: F821, UP037 (imported lazily)
     return from_dict(RunConfig, plain)
 
 
+def _register_resolvers() -> None:
+    from omegaconf import OmegaConf
+
+    if not OmegaConf.has_resolver("hmrl_suffix"):
+        OmegaConf.register_new_resolver("hmrl_suffix", lambda s: f"_{s}" if s else "")
+
+
 def _hydra_main(task):
     import hydra
+
+    _register_resolvers()
 
     @hydra.main(version_base="1.3", config_path=_conf_dir(), config_name="config")
     def _main(cfg) -> None:
         from hydra.core.hydra_config import HydraConfig
+        from hydra.types import RunMode
 
         from hmrl.config import ConfigError
 
+        hydra_cfg = HydraConfig.get()
+        out_dir = Path(hydra_cfg.runtime.output_dir)
+        sweeping = hydra_cfg.mode == RunMode.MULTIRUN
         try:
             run = run_config(cfg)
-        except ConfigError as err:
-            sys.exit(f"hmrl: invalid config: {err}")
-        task(run, Path(HydraConfig.get().runtime.output_dir))
+            task(run, out_dir)
+        except Exception as err:
+            if not sweeping:
+                if isinstance(err, ConfigError):
+                    sys.exit(f"hmrl: invalid config: {err}")
+                raise
+            # a sweep keeps going: the other jobs' results stay, this job says why it failed
+            import traceback
+
+            out_dir.mkdir(parents=True, exist_ok=True)
+            (out_dir / FAILED).write_text(
+                f"overrides: {' '.join(hydra_cfg.overrides.task)}\n"
+                f"error: {type(err).__name__}: {err}\n\n{traceback.format_exc()}")
+            print(f"hmrl: job {hydra_cfg.job.num} ({' '.join(hydra_cfg.overrides.task)}) "
+                  f"failed: {type(err).__name__}: {err}", file=sys.stderr)
 
     return _main
+
+
+FAILED = "FAILED.txt"
+
+
+class SweepReport:
+    """Hydra callback: at the end of a multirun, write ``sweep_report.json`` in the sweep dir
+    (jobs run, jobs failed with their overrides and error) and print the failures."""
+
+    def on_multirun_end(self, config, **kwargs) -> None:
+        sweep = Path(config.hydra.sweep.dir)
+        jobs = sorted({p.parent.parent for p in sweep.glob("**/.hydra/*/overrides.yaml")})
+        failed = []
+        for path in sorted(sweep.glob(f"**/{FAILED}")):
+            lines = path.read_text().splitlines()
+            failed.append({"job": str(path.parent), "overrides": lines[0][len("overrides: "):],
+                           "error": lines[1][len("error: "):]})
+        report = {"jobs": len(jobs), "failed": failed}
+        sweep.mkdir(parents=True, exist_ok=True)
+        (sweep / "sweep_report.json").write_text(json.dumps(report, indent=2) + "\n")
+        if failed:
+            print(f"hmrl: {len(failed)} of {len(jobs)} sweep jobs failed:", file=sys.stderr)
+            for f in failed:
+                print(f"  {f['job']} ({f['overrides']}): {f['error']}", file=sys.stderr)
+            sys.exit(1)  # after every job ran and reported
+
+    # the other Callback hooks are not needed
+    def on_run_start(self, config, **kwargs) -> None: ...
+    def on_run_end(self, config, **kwargs) -> None: ...
+    def on_multirun_start(self, config, **kwargs) -> None: ...
+    def on_job_start(self, config, **kwargs) -> None: ...
+    def on_job_end(self, config, job_return, **kwargs) -> None: ...
 
 
 def _train(run, out_dir: Path) -> None:

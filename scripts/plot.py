@@ -75,7 +75,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--scenario", type=int, default=0)
     p.add_argument("--out", required=True)
     p.add_argument("overrides", nargs="*", help="Hydra overrides, e.g. env=trap_field")
-    args = parser.parse_args(argv)
+    args, extra = parser.parse_known_args(argv)
+    if args.figure == "trajectory":
+        args.overrides = [*args.overrides, *extra]
+    elif extra:
+        parser.error(f"unrecognized arguments: {' '.join(extra)}")
     if args.figure == "trajectory":
         _trajectory(args)
         return 0

@@ -1,0 +1,77 @@
+"""Evaluate every trained run under a folder (a multirun sweep dir or docs/results) on the same
+evaluation scenarios, and optionally the LTP variants on top of the H-MCDM runs.
+
+For each ``<run>/actor.pt`` and each ``--env`` arena it writes ``<run>/eval_<arena>/`` (the
+``hmrl-eval`` outputs); with ``--ltp``, runs whose folder name starts with ``hmcdm`` are also
+evaluated as ``ltp_drl_on_<run>/`` and ``hmdrl_on_<run>/``. Finished evaluations are skipped
+(rerun the command after an interruption; ``--force`` redoes them). A failing evaluation is
+reported at the end and the others still run. Then ``python scripts/report.py --results DIR``.
+
+Run: ``python scripts/evaluate_runs.py DIR [--env standard trap_field] [--ltp]
+[--epochs 20 --episodes 50] [extra Hydra overrides ...]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+import traceback
+from pathlib import Path
+
+
+def jobs(root: Path, arenas: list[str], ltp: bool):
+    """(output folder, Hydra overrides) for every evaluation to do."""
+    for actor in sorted(root.glob("*/actor.pt")):
+        run = actor.parent
+        seed = re.search(r"_seed(\d+)$", run.name)
+        base = [f"eval.checkpoint={actor}", f"seed={seed[1] if seed else 0}"]
+        variants = [(run, [])]
+        if ltp and run.name.startswith("hmcdm"):
+            variants += [(root / f"ltp_drl_on_{run.name}", ["experiment=ltp_drl"]),
+                         (root / f"hmdrl_on_{run.name}", ["experiment=hmdrl"])]
+        for folder, extra in variants:
+            for arena in arenas:
+                yield folder / f"eval_{arena}", [f"env={arena}", *extra, *base]
+
+
+def main(argv: list[str] | None = None) -> int:
+    from hydra import compose, initialize_config_dir
+
+    from hmrl.cli import _conf_dir, _evaluate, run_config
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("root", type=Path)
+    parser.add_argument("--env", nargs="+", default=["standard"])
+    parser.add_argument("--ltp", action="store_true")
+    parser.add_argument("--epochs", type=int, default=20)
+    parser.add_argument("--episodes", type=int, default=50)
+    parser.add_argument("--force", action="store_true")
+    parser.add_argument("overrides", nargs="*")
+    args = parser.parse_intermixed_args(argv)
+    todo = list(jobs(args.root, args.env, args.ltp))
+    if not todo:
+        print(f"evaluate_runs: no */actor.pt under {args.root}", file=sys.stderr)
+        return 1
+    failed = []
+    with initialize_config_dir(version_base="1.3", config_dir=_conf_dir()):
+        for out, overrides in todo:
+            if (out / "summary.json").exists() and not args.force:
+                print(f"skip (done): {out}")
+                continue
+            overrides = [*overrides, f"eval.epochs={args.epochs}",
+                         f"eval.episodes_per_epoch={args.episodes}",
+                         "logger.progress_bar=false", f"eval.out_dir={out}", *args.overrides]
+            print(f"evaluate: {out}  [{' '.join(overrides)}]", flush=True)
+            try:
+                _evaluate(run_config(compose("config", overrides=overrides)), out)
+            except Exception as err:  # keep going; say which one failed and why
+                failed.append((out, f"{type(err).__name__}: {err}"))
+                traceback.print_exc()
+    for out, why in failed:
+        print(f"FAILED {out}: {why}", file=sys.stderr)
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

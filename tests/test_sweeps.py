@@ -1,0 +1,79 @@
+"""Sweeps: launcher configs compose, a failing job leaves the others' results and says why,
+and every trained run of a folder gets evaluated."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from hydra import compose, initialize_config_dir
+
+from .test_training import CONF, TINY
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.mark.parametrize("launcher, target", [
+    ("local", "hydra_plugins.hydra_joblib_launcher.joblib_launcher.JoblibLauncher"),
+    ("slurm", "hydra_plugins.hydra_submitit_launcher.submitit_launcher.SlurmLauncher"),
+    ("ray", "hydra_plugins.hydra_ray_launcher.ray_launcher.RayLauncher"),
+])
+def test_launcher_configs_compose(launcher, target):
+    if launcher == "ray":
+        pytest.importorskip("hydra_plugins.hydra_ray_launcher",
+                            reason="the Ray launcher is the optional extra hmrl[ray]")
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        cfg = compose("config", overrides=[f"hydra/launcher={launcher}",
+                                           "experiment=hmcdm", "seed=1"],
+                      return_hydra_config=True)
+    assert cfg.hydra.launcher._target_ == target
+    assert cfg.name == "hmcdm"
+
+
+def test_default_launcher_is_local_joblib():
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        cfg = compose("config", return_hydra_config=True)
+    assert cfg.hydra.launcher._target_.endswith("JoblibLauncher")
+    assert cfg.hydra.launcher.n_jobs == 2
+
+
+def test_a_failing_sweep_job_keeps_the_others_and_says_why(tmp_path):
+    bin_dir = Path(sys.executable).parent
+    sweep = tmp_path / "sweep"
+    out = subprocess.run(
+        [str(bin_dir / "hmrl-train"), "-m", *TINY, "algo.tau=0.005,7", "hydra/launcher=basic",
+         f"hydra.sweep.dir={sweep}"],
+        capture_output=True, text=True, timeout=300, cwd=tmp_path,
+        env={"RL_WARNINGS": "0", "PATH": str(bin_dir)})
+    assert out.returncode == 1, out.stderr[-2000:]
+    report = json.loads((sweep / "sweep_report.json").read_text())
+    assert report["jobs"] == 2 and len(report["failed"]) == 1
+    failed = report["failed"][0]
+    assert "algo.tau=7" in failed["overrides"] and "tau" in failed["error"]
+    ok = [d for d in sweep.iterdir() if d.is_dir() and not (d / "FAILED.txt").exists()]
+    assert len(ok) == 1 and (ok[0] / "actor.pt").exists()
+    assert "failed" in out.stderr and "algo.tau=7" in out.stderr
+
+
+def test_evaluate_runs_covers_every_checkpoint_and_resumes(tmp_path):
+    from hmrl.training import train
+    from tests.test_training import compose_run
+
+    for name in ("hmcdm_x_seed0", "basic_drl_x_seed1"):
+        train(compose_run(*TINY), tmp_path / name)
+    script = str(ROOT / "scripts/evaluate_runs.py")
+    args = [sys.executable, script, str(tmp_path), "--ltp", "--epochs", "1", "--episodes", "2",
+            "eval.num_robots=2"]
+    out = subprocess.run(args, capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert out.returncode == 0, out.stderr[-2000:]
+    done = sorted(p.parent.parent.name for p in tmp_path.glob("*/eval_standard/summary.json"))
+    assert done == ["basic_drl_x_seed1", "hmcdm_x_seed0", "hmdrl_on_hmcdm_x_seed0",
+                    "ltp_drl_on_hmcdm_x_seed0"]
+    hmdrl = json.loads((tmp_path / "hmdrl_on_hmcdm_x_seed0/eval_standard/summary.json")
+                       .read_text())
+    assert "ltp_human_share" in hmdrl and hmdrl["episodes"] == 2
+    again = subprocess.run(args, capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert again.returncode == 0 and again.stdout.count("skip (done)") == 4
