@@ -1,10 +1,19 @@
-"""The main job: one episode in the standard arena as a PNG, and outcome rates.
+"""The main job: the committed policies compared on the standard arena, a table and figures.
 
-``python -m hmrl.demo [--seed 0] [--out demo_out] [--policy PATH|scripted]`` rolls out the
-committed Basic-DRL policy (``docs/results/basic_drl_seed0/actor.pt``; the scripted
-:class:`GapFollowerPolicy` if it is missing or with ``--policy scripted``) for one episode of
-the evaluation scenarios, writes a top-down PNG of it and prints a one-line summary, then the
-outcome rates of the policy and of the scripted controller over a short batch of episodes.
+``python -m hmrl.demo [--episodes 100] [--epochs 4] [--seed 0] [--env standard]
+[--out demo_out]`` evaluates, on the same evaluation scenarios,
+
+* **Basic-DRL** — ``docs/results/basic_drl_300k_seed0/actor.pt``;
+* **H-MCDM** — ``docs/results/hmcdm_300k_seed0/actor.pt`` (trained with the simulated operator,
+  evaluated alone);
+* **LTP-DRL** — the H-MCDM policy driving to local target points (``experiment=ltp_drl``);
+* **HM-DRL** — LTP-DRL plus the simulated person choosing LTPs (``experiment=hmdrl``);
+
+prints the comparison table (:func:`hmrl.reporting.markdown_table`) and writes
+``<out>/<model>/eval_<env>/`` (the ``hmrl-eval`` files), ``<out>/epochs.png|svg`` (per-epoch
+success box plot and counts) and ``<out>/trajectory.png|svg`` (one HM-DRL episode with its
+LTPs). ``--episodes`` is the total per model (the paper's protocol is ``hmrl-eval
+eval=paper``: 5,000).
 """
 
 from __future__ import annotations
@@ -12,67 +21,93 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-import numpy as np
-import torch
+RESULTS = Path(__file__).resolve().parents[1] / "docs" / "results"
+BASIC = RESULTS / "basic_drl_300k_seed0" / "actor.pt"
+HMCDM = RESULTS / "hmcdm_300k_seed0" / "actor.pt"
 
-DEFAULT_POLICY = (Path(__file__).resolve().parents[1] / "docs" / "results" / "basic_drl_seed0"
-                  / "actor.pt")
+#: label -> (checkpoint, extra Hydra overrides)
+MODELS = {
+    "basic_drl": (BASIC, []),
+    "hmcdm": (HMCDM, []),
+    "ltp_drl": (HMCDM, ["experiment=ltp_drl"]),
+    "hmdrl": (HMCDM, ["experiment=hmdrl"]),
+}
 
 
 def main(argv: list[str] | None = None) -> None:
-    from hmrl.envs import make_env
-    from hmrl.policies import GapFollowerPolicy
-    from hmrl.render import render_episode
+    from hydra import compose, initialize_config_dir
 
-    parser = argparse.ArgumentParser(description="hmrl demo: scripted rollout + PNG")
+    from hmrl.cli import _conf_dir, _evaluate, run_config
+    from hmrl.plots import epoch_metrics
+    from hmrl.reporting import aggregate, load_evaluations, markdown_table
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--episodes", type=int, default=100, help="evaluation episodes per model")
+    parser.add_argument("--epochs", type=int, default=4)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--env", default="standard", help="arena preset (conf/env)")
     parser.add_argument("--out", type=Path, default=Path("demo_out"))
-    parser.add_argument("--episodes", type=int, default=50,
-                        help="evaluation episodes for the outcome summary")
-    parser.add_argument("--policy", default=str(DEFAULT_POLICY),
-                        help="a policy file (actor.pt) or 'scripted'")
     args = parser.parse_args(argv)
+    if args.episodes % args.epochs:
+        parser.error(f"--episodes ({args.episodes}) must be a multiple of --epochs "
+                     f"({args.epochs})")
+    for label, (checkpoint, _) in MODELS.items():
+        if not checkpoint.is_file():
+            raise SystemExit(f"hmrl demo: the committed {label} policy {checkpoint} is missing")
+    with initialize_config_dir(version_base="1.3", config_dir=_conf_dir()):
+        for label, (checkpoint, extra) in MODELS.items():
+            out = args.out / label / f"eval_{args.env}"
+            overrides = [f"env={args.env}", *extra, f"eval.checkpoint={checkpoint}",
+                         f"seed={args.seed}", f"eval.epochs={args.epochs}",
+                         f"eval.episodes_per_epoch={args.episodes // args.epochs}",
+                         "logger.progress_bar=false"]
+            print(f"evaluating {label} ({args.episodes} episodes) ...", flush=True)
+            _evaluate(run_config(compose("config", overrides=overrides)), out)
+        rows = aggregate(load_evaluations(args.out))
+        order = list(MODELS)
+        rows.sort(key=lambda r: order.index(r.label) if r.label in order else len(order))
+        print()
+        print(markdown_table(rows))
+        figures = epoch_metrics({label: args.out / label / f"eval_{args.env}"
+                                 for label in MODELS}, args.out / "epochs")
+        trajectory = _trajectory(args, compose)
+    print("figures:", *figures, *trajectory)
 
-    policies = {"GapFollowerPolicy": GapFollowerPolicy()}
-    name = "GapFollowerPolicy"
-    if args.policy != "scripted" and Path(args.policy).is_file():
-        from hmrl.training.policy import load_actor
 
-        name = Path(args.policy).name
-        policies = {name: load_actor(args.policy), **policies}
-    policy = policies[name]
-    from hmrl.envs import ProceduralArena
+def _trajectory(args, compose):
+    """One HM-DRL episode (evaluation scenario ``seed``) with the LTPs it drove to."""
+    import numpy as np
+    import torch
+    from torchrl.envs.utils import ExplorationType, set_exploration_type
+
+    from hmrl.cli import run_config
+    from hmrl.envs import make_env, make_scenario_source
     from hmrl.evaluation import EvaluationScenarios
+    from hmrl.human import add_human_transforms
+    from hmrl.ltp import add_ltp
+    from hmrl.plots import trajectory
+    from hmrl.training.policy import load_actor
 
-    env = make_env(1, seed=args.seed,
-                   scenario_source=EvaluationScenarios(ProceduralArena(), args.seed))
-    with torch.no_grad():
-        rollout = env.rollout(env.base_env.config.termination.max_steps, policy,
-                              break_when_any_done=True)
-    last = rollout[0, -1]["next"]
-    outcome = next(k for k in ("success", "collision", "timeout") if bool(last["info", k]))
-    poses = torch.cat((rollout["pose"][0], last["pose"].unsqueeze(0))).numpy()
-    steps = rollout.shape[-1]
-    ret = float(rollout["next", "reward"].sum())
-    path_length = float(np.linalg.norm(np.diff(poses[:, :2], axis=0), axis=-1).sum())
+    cfg = run_config(compose("config", overrides=[f"env={args.env}", "experiment=hmdrl",
+                                                   f"seed={args.seed}"]))
+    scenarios = EvaluationScenarios(make_scenario_source(cfg.env.scenario), args.seed)
+    env = make_env(1, cfg.env, seed=args.seed, scenario_source=scenarios)
+    add_human_transforms(env, cfg.fusion, cfg.human, args.seed)
+    add_ltp(env, cfg.ltp)
+    with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
+        out = env.rollout(cfg.env.termination.max_steps, load_actor(HMCDM),
+                          break_when_any_done=True)
     scenario = env.base_env.scenarios[0]
-    png = render_episode(
-        args.out / "episode.png", scenario.arena, poses, scenario.goal,
-        ranges=last["lidar", "ranges"].numpy(), beam_angles=env.base_env.beam_angles,
-        title=f"{name}, evaluation scenario {args.seed}: {outcome} after {steps} steps",
-    )
-    print(f"episode {args.seed} ({name}): outcome={outcome} steps={steps} return={ret:.1f} "
-          f"path={path_length:.2f} m -> {png}")
+    poses = torch.cat((out["pose"][0, :1], out["next", "pose"][0])).numpy()
+    engaged = out["next", "ltp", "engaged"][0, :, 0]
+    ltps = np.unique(out["next", "ltp", "selected"][0][engaged].numpy().round(3), axis=0)
+    info = out["next", "info"][0, -1]
+    outcome = next((k for k in ("success", "collision", "timeout") if bool(info[k])), "running")
+    presses = int(out["next", "ltp", "pressed"].sum())
     env.close()
-
-    from hmrl.evaluation import evaluate
-
-    for label, candidate in policies.items():
-        s = evaluate(candidate, epochs=1, episodes_per_epoch=args.episodes,
-                     num_robots=min(25, args.episodes), seed=args.seed).summary
-        print(f"{label:>22} over {s['episodes']} evaluation episodes: success "
-              f"{100 * s['success_rate']:.1f}%, collision {100 * s['collision_rate']:.1f}%, "
-              f"timeout {100 * s['timeout_rate']:.1f}%, local optima {s['local_optimum_episodes']}")
+    return trajectory(scenario.arena, poses, scenario.goal, args.out / "trajectory", ltps=ltps,
+                      title=f"HM-DRL, scenario {args.seed}: {outcome} in {out.shape[-1]} steps, "
+                            f"{presses} LTP key presses")
 
 
 if __name__ == "__main__":

@@ -1,30 +1,29 @@
 import numpy as np
 from PIL import Image
 
-from hmrl.demo import main
+from hmrl.demo import MODELS, main
+from hmrl.reporting import read_csv
 
 
-def test_demo_writes_png_and_summary(tmp_path, capsys):
-    main(["--seed", "0", "--out", str(tmp_path), "--episodes", "4", "--policy", "scripted"])
-    out = capsys.readouterr().out.strip().splitlines()
-    assert out[0].startswith("episode 0 (GapFollowerPolicy): outcome=")
-    assert "GapFollowerPolicy over 4 evaluation episodes: success" in out[1]
-    image = Image.open(tmp_path / "episode.png")
-    assert image.size[0] > 300 and image.size[1] > 300
-    # obstacles (grey 0.25), path (tab:blue) and goal (tab:red) are drawn
-    rgb = np.asarray(image.convert("RGB")).reshape(-1, 3).astype(int)
-    for colour, min_pixels in (((64, 64, 64), 2000), ((31, 119, 180), 50), ((214, 39, 40), 20)):
-        close = (np.abs(rgb - colour).sum(-1) < 12).sum()
+def test_demo_compares_the_committed_policies(tmp_path, capsys):
+    for label, (checkpoint, _) in MODELS.items():
+        assert checkpoint.is_file(), f"the committed {label} policy is missing"
+    main(["--episodes", "4", "--epochs", "2", "--seed", "1", "--out", str(tmp_path)])
+    out = capsys.readouterr().out
+    rows = {line.split("|")[1].strip(): line for line in out.splitlines()
+            if line.startswith("| ") and "standard" in line}
+    assert list(rows) == ["basic_drl", "hmcdm", "ltp_drl", "hmdrl"]
+    for label in rows:
+        epochs = read_csv(tmp_path / label / "eval_standard" / "epochs.csv")
+        assert [e["episodes"] for e in epochs] == [2, 2]
+        success = 100 * sum(e["successes"] for e in epochs) / 4
+        assert f"| {success:.1f} [" in rows[label]  # the table shows what the CSVs hold
+    for name in ("epochs", "trajectory"):
+        image = Image.open(tmp_path / f"{name}.png")
+        assert image.size[0] > 300 and (tmp_path / f"{name}.svg").is_file()
+    # the trajectory shows obstacles (grey 0.25), the path (tab:blue), LTPs (tab:purple)
+    rgb = np.asarray(Image.open(tmp_path / "trajectory.png").convert("RGB")).reshape(-1, 3)
+    for colour, min_pixels in (((64, 64, 64), 2000), ((31, 119, 180), 50),
+                               ((148, 103, 189), 10)):
+        close = (np.abs(rgb.astype(int) - colour).sum(-1) < 12).sum()
         assert close >= min_pixels, (colour, close)
-
-
-def test_demo_runs_the_committed_policy(tmp_path, capsys):
-    from hmrl.demo import DEFAULT_POLICY
-
-    assert DEFAULT_POLICY.is_file(), "the committed Basic-DRL policy is missing"
-    main(["--seed", "1", "--out", str(tmp_path), "--episodes", "5"])
-    out = capsys.readouterr().out.strip().splitlines()
-    assert out[0].startswith("episode 1 (actor.pt): outcome=")
-    assert "actor.pt over 5 evaluation episodes" in out[1]
-    assert "GapFollowerPolicy over 5 evaluation episodes" in out[2]
-    assert (tmp_path / "episode.png").is_file()
