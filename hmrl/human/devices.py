@@ -185,7 +185,12 @@ class KeyboardOperator(_OneRobotOperator):
 
 class RecordingOperator:
     """Wraps any operator and writes one JSON line per step: wall time, step, a_m (actor
-    space), w_m, a_h (physical), active, LTP choice — the file :class:`ReplayOperator` plays."""
+    space), w_m, a_h (physical), active, LTP choice — the file :class:`ReplayOperator` plays.
+
+    :meth:`annotate` adds fields known only after the step (the executed action, flags, the
+    LTP in force) to the same line; a line is written when the next step starts or on
+    :meth:`close`.
+    """
 
     def __init__(self, inner, path: str | Path) -> None:
         self.inner = inner
@@ -193,28 +198,42 @@ class RecordingOperator:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._file = open(self.path, "w")
         self._step = 0
+        self._pending: dict | None = None
+
+    def _flush(self) -> None:
+        if self._pending is not None:
+            self._file.write(json.dumps(self._pending) + "\n")
+            self._file.flush()
+            self._pending = None
 
     def bind(self, env) -> None:
         self.inner.bind(env)
 
     def reset(self, robots: np.ndarray) -> None:
         self.inner.reset(robots)
+        self._flush()
         self._file.write(json.dumps({"reset": [int(r) for r in robots],
                                      "step": self._step}) + "\n")
 
     def command(self, tensordict, machine_action, w_m) -> OperatorCommand:
         cmd = self.inner.command(tensordict, machine_action, w_m)
-        self._file.write(json.dumps({
+        self._flush()
+        self._pending = {
             "time": time.time(), "step": self._step,
             "machine_action": machine_action.tolist(), "w_m": w_m.reshape(-1).tolist(),
             "human_action": cmd.action.tolist(), "active": cmd.active.tolist(),
             "ltp_choice": cmd.ltp_choice.tolist(),
-        }) + "\n")
-        self._file.flush()
+        }
         self._step += 1
         return cmd
 
+    def annotate(self, fields: dict) -> None:
+        """Add ``fields`` (JSON-serialisable) to the current step's line."""
+        if self._pending is not None:
+            self._pending.update(fields)
+
     def close(self) -> None:
+        self._flush()
         self._file.close()
 
 

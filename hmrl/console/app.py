@@ -1,0 +1,202 @@
+"""``hmrl-teleop``: the operator console (live pygame window, or headless frames and video).
+
+Modes (each is a set of Hydra overrides; more overrides after them win):
+
+* ``drive`` — the person drives alone (``experiment=human_only human=keyboard``; arrows, or
+  ``human=gamepad``);
+* ``hmdrl`` — the HM-DRL decision phase: a trained policy drives to local target points and
+  the person picks LTPs with the keys 0-9 (``experiment=hmdrl human=keyboard``; needs
+  ``--checkpoint``); arrows steer too (fused with w_m);
+* ``watch`` — a trained policy alone (``--checkpoint``; add ``ltp=paper`` for LTP-DRL).
+
+Window keys: space pauses, ``+``/``-`` double/halve the speed (real time = the env's dt per
+step), Esc or closing the window quits; the digit and arrow keys go to the operator.
+``--headless`` renders the same view off-screen: ``--frames DIR`` writes PNG frames and
+``--video FILE.mp4`` an MP4 (needs ``imageio[ffmpeg]``). ``--record FILE`` writes the session
+(per step: time, a_m, a_h, executed action, flags, LTP choice) for ``human=replay``.
+
+Examples::
+
+    hmrl-teleop --mode drive
+    hmrl-teleop --mode hmdrl --checkpoint docs/results/hmcdm_300k_seed0/actor.pt
+    hmrl-teleop --mode hmdrl --checkpoint ... --headless --frames out/ --steps 200 human=ltp_guide
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+
+MODES = {
+    "drive": ["experiment=human_only", "human=keyboard"],
+    "hmdrl": ["experiment=hmdrl", "human=keyboard"],
+    "watch": [],
+}
+
+
+def build(mode: str, overrides: list[str], checkpoint: str | None, seed: int,
+          record: str | None = None):
+    """The env (one robot), its policy and the composed run config for a console mode."""
+    from hydra import compose, initialize_config_dir
+
+    from hmrl.cli import _conf_dir, run_config
+    from hmrl.envs import make_env
+    from hmrl.human import add_human_transforms
+    from hmrl.ltp import add_ltp
+
+    if mode not in MODES:
+        raise SystemExit(f"hmrl-teleop: unknown mode {mode!r}; choose from {sorted(MODES)}")
+    extra = [f"seed={seed}"] + ([f"++human.record_file={record}"] if record else [])
+    with initialize_config_dir(version_base="1.3", config_dir=_conf_dir()):
+        cfg = run_config(compose("config", overrides=[*MODES[mode], *overrides, *extra]))
+    env = make_env(1, cfg.env, seed=seed)
+    if cfg.fusion.mode != "none":
+        add_human_transforms(env, cfg.fusion, cfg.human, seed)
+    add_ltp(env, cfg.ltp)
+    if cfg.fusion.mode == "human_only":
+        from hmrl.policies import ConstantPolicy
+
+        policy = ConstantPolicy((-1.0, 0.0))  # ignored: the person drives
+    elif checkpoint:
+        from hmrl.training.policy import load_actor
+
+        policy = load_actor(checkpoint)
+    else:
+        raise SystemExit(f"hmrl-teleop: mode {mode} needs --checkpoint (an actor.pt)")
+    return env, policy, cfg
+
+
+def _operator(env):
+    from hmrl.human import HumanInput
+
+    for t in env.transform:
+        if isinstance(t, HumanInput):
+            return t.operator
+    return None
+
+
+def run(args) -> dict:
+    """The console loop; returns a summary (steps, episodes, outcomes, frames written)."""
+    if args.headless:
+        os.environ["SDL_VIDEODRIVER"] = "dummy"
+    os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
+    import pygame
+    import torch
+    from torchrl.envs.utils import ExplorationType, set_exploration_type
+
+    from hmrl.console.view import ConsoleView, frame_state
+    from hmrl.human.devices import RecordingOperator
+
+    env, policy, cfg = build(args.mode, args.overrides, args.checkpoint, args.seed, args.record)
+    base = env.base_env
+    pygame.display.init()
+    td = env.reset()
+    view = ConsoleView(base.scenarios[0].arena.bounds)
+    screen = None if args.headless else pygame.display.set_mode(view.size)
+    if screen is not None:
+        pygame.display.set_caption(f"hmrl console: {args.mode}")
+    writer = None
+    if args.video:
+        try:
+            import imageio.v2 as imageio
+        except ImportError:
+            raise SystemExit("hmrl-teleop: --video needs imageio[ffmpeg] "
+                             "(pip install 'imageio[ffmpeg]')") from None
+        writer = imageio.get_writer(args.video, fps=round(1 / cfg.env.robot.dt))
+    operator = _operator(env)
+    recorder = operator if isinstance(operator, RecordingOperator) else None
+    speed, paused, running = args.speed, False, True
+    summary = {"steps": 0, "episodes": 0, "outcomes": [], "frames": 0}
+    view.observe(frame_state(td, base.beam_angles, cfg.env.lidar.max_range, 0))
+    step_in_episode = 0
+    with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
+        while running:
+            tick = time.perf_counter()
+            for event in pygame.event.get(pygame.QUIT):
+                running = False
+            for event in pygame.event.get(pygame.KEYDOWN):
+                if event.key == pygame.K_ESCAPE:
+                    running = False
+                elif event.key == pygame.K_SPACE:
+                    paused = not paused
+                elif event.key in (pygame.K_PLUS, pygame.K_EQUALS, pygame.K_KP_PLUS):
+                    speed *= 2.0
+                elif event.key in (pygame.K_MINUS, pygame.K_KP_MINUS):
+                    speed /= 2.0
+                else:
+                    pygame.event.post(event)  # digits and arrows: the operator's
+            if paused:
+                time.sleep(0.05)
+                continue
+            out, td = env.step_and_maybe_reset(policy(td))
+            nxt = out["next"]
+            step_in_episode += 1
+            summary["steps"] += 1
+            state = frame_state(nxt, base.beam_angles, cfg.env.lidar.max_range,
+                                step_in_episode)
+            state.status = f"speed x{speed:g}"
+            view.observe(state)
+            if recorder is not None:
+                rec = nxt.get("hmcdm", None)
+                fields = {"alert": state.alert, "ltp_human": state.human_ltp}
+                if rec is not None:
+                    fields.update(executed_action=rec["action"].tolist(),
+                                  human_active=rec["human_active"].reshape(-1).tolist())
+                if state.selected is not None:
+                    fields["ltp_selected"] = state.selected.tolist()
+                recorder.annotate(fields)
+            surface = view.draw(state, screen)
+            if screen is not None:
+                pygame.display.flip()
+            if args.frames:
+                view.save_png(surface, Path(args.frames) / f"frame_{summary['frames']:05d}.png")
+            if writer is not None:
+                writer.append_data(pygame.surfarray.array3d(surface).swapaxes(0, 1))
+            if args.frames or writer is not None:
+                summary["frames"] += 1
+            if bool(nxt["done"][0]):
+                outcome = next(k for k in ("success", "collision", "timeout")
+                               if bool(nxt["info", k][0]))
+                summary["episodes"] += 1
+                summary["outcomes"].append(outcome)
+                step_in_episode = 0
+                view.reset()
+                view.observe(frame_state(td, base.beam_angles, cfg.env.lidar.max_range, 0))
+                if args.episodes and summary["episodes"] >= args.episodes:
+                    running = False
+            if args.steps and summary["steps"] >= args.steps:
+                running = False
+            if screen is not None:  # real-time pacing at the env's dt / speed
+                time.sleep(max(0.0, cfg.env.robot.dt / speed - (time.perf_counter() - tick)))
+    if writer is not None:
+        writer.close()
+    if recorder is not None:
+        recorder.close()
+    env.close()
+    pygame.display.quit()
+    return summary
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--mode", default="drive", choices=sorted(MODES))
+    parser.add_argument("--checkpoint", default=None)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--speed", type=float, default=1.0)
+    parser.add_argument("--steps", type=int, default=0, help="stop after this many (0: never)")
+    parser.add_argument("--episodes", type=int, default=0, help="stop after this many")
+    parser.add_argument("--headless", action="store_true")
+    parser.add_argument("--frames", default=None, help="write PNG frames into this folder")
+    parser.add_argument("--video", default=None, help="write an MP4 (imageio[ffmpeg])")
+    parser.add_argument("--record", default=None, help="record the session (JSONL)")
+    args, overrides = parser.parse_known_args(argv)
+    args.overrides = overrides
+    print(run(args))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
