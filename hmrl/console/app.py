@@ -115,7 +115,7 @@ def run(args) -> dict:
     with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
         while running:
             tick = time.perf_counter()
-            for event in pygame.event.get(pygame.QUIT):
+            if pygame.event.get(pygame.QUIT):
                 running = False
             for event in pygame.event.get(pygame.KEYDOWN):
                 if event.key == pygame.K_ESCAPE:
