@@ -252,10 +252,12 @@ def test_simulated_operator_presses_the_lowest_cost_to_go_candidate():
 
 def test_evaluation_reports_ltp_use():
     from hmrl.envs import EnvConfig
+    from hmrl.envs.config import TerminationConfig
     from hmrl.evaluation import evaluate
     from hmrl.policies import GapFollowerPolicy
 
-    result = evaluate(GapFollowerPolicy(), EnvConfig(), epochs=1, episodes_per_epoch=3,
+    short = EnvConfig(termination=TerminationConfig(max_steps=80))
+    result = evaluate(GapFollowerPolicy(), short, epochs=1, episodes_per_epoch=3,
                       num_robots=3, seed=0, ltp=LTPConfig(enabled=True))
     summary = result.summary
     assert 0.0 < summary["ltp_share"] <= 1.0

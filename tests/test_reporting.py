@@ -93,13 +93,16 @@ def test_broken_summary_is_named(tmp_path):
 def test_plot_writes_png_and_svg(tmp_path):
     fake_training(tmp_path / "run")
     fake_eval(tmp_path / "run" / "eval_standard", ["success", "collision"] * 3)
-    script = str(ROOT / "scripts/plot.py")
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("plot_script", ROOT / "scripts/plot.py")
+    plot = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(plot)
     for args in (["training", f"a={tmp_path / 'run'}"],
                  ["epochs", f"a={tmp_path / 'run' / 'eval_standard'}"],
                  ["returns", f"a={tmp_path / 'run' / 'eval_standard'}"]):
         out = tmp_path / f"fig_{args[0]}"
-        subprocess.run([sys.executable, script, *args, "--out", str(out)], check=True,
-                       capture_output=True, cwd=tmp_path)
+        assert plot.main([*args, "--out", str(out)]) == 0
         png, svg = out.with_suffix(".png"), out.with_suffix(".svg")
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 5000
         assert b"<svg" in svg.read_bytes()[:500]

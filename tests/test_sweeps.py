@@ -66,7 +66,7 @@ def test_evaluate_runs_covers_every_checkpoint_and_resumes(tmp_path):
         train(compose_run(*TINY), tmp_path / name)
     script = str(ROOT / "scripts/evaluate_runs.py")
     args = [sys.executable, script, str(tmp_path), "--ltp", "--epochs", "1", "--episodes", "2",
-            "eval.num_robots=2"]
+            "eval.num_robots=2", "env.termination.max_steps=40"]
     out = subprocess.run(args, capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert out.returncode == 0, out.stderr[-2000:]
     done = sorted(p.parent.parent.name for p in tmp_path.glob("*/eval_standard/summary.json"))

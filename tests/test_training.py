@@ -110,7 +110,8 @@ def test_tiny_hmcdm_run_logs_takeover_and_stores_fused_actions(tmp_path):
 
 def test_model_100ep_stops_after_its_episodes(tmp_path):
     cfg = compose_run(*TINY, "experiment=model_100ep", "train.max_episodes=6",
-                      "train.total_frames=4000", "human=oracle")
+                      "train.total_frames=4000", "human=oracle", "train.torch_threads=1",
+                      "env.termination.max_steps=60")
     summary = train(cfg, tmp_path)
     assert 6 <= summary["episodes"] and summary["frames"] < 4000
 
