@@ -5,7 +5,7 @@ groups by label and arena, and prints a markdown table: mean success over seeds 
 Student-t interval (a 95 % Wilson interval over episodes when a label has one seed),
 collisions, local-optimum episodes, takeover rate, the LTP human share and the paper's figure.
 With ``--write`` the table replaces the block between ``<!-- report:start -->`` and
-``<!-- report:end -->`` in that file.
+``<!-- report:end -->`` in that file (``--block NAME`` for ``<!-- NAME:start -->``).
 
 Run: ``python scripts/report.py [--results docs/results] [--arena standard trap_field]
 [--write docs/results.md]``.
@@ -25,6 +25,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--arena", nargs="*", default=None, help="only these arenas")
     parser.add_argument("--label", nargs="*", default=None, help="only these labels (order kept)")
     parser.add_argument("--write", default=None, help="markdown file to update")
+    parser.add_argument("--block", default="report",
+                        help="marker name: <!-- BLOCK:start --> ... <!-- BLOCK:end -->")
     args = parser.parse_args(argv)
     records = load_evaluations(args.results)
     if not records:
@@ -38,7 +40,7 @@ def main(argv: list[str] | None = None) -> int:
     table = markdown_table(rows, args.arena)
     print(table)
     if args.write:
-        write_between_markers(args.write, table)
+        write_between_markers(args.write, table, args.block)
     return 0
 
 
