@@ -263,3 +263,25 @@ def test_evaluation_reports_ltp_use():
     assert 0.0 < summary["ltp_share"] <= 1.0
     assert summary["ltp_human_share"] == 0.0 and summary["ltp_presses"] == 0.0
     assert {"ltp_share", "ltp_presses"} <= set(result.episodes[0])
+
+
+def test_ltp_goal_on_renamed_keys_with_explicit_sensor():
+    from torchrl.envs import RenameTransform
+
+    from hmrl.geometry import beam_angles
+
+    arena = make_arena(boxes=[(2.0, 0.0, 0.1, 1.0, 0.0)], half=6.0)
+    base = fixed_env(arena, (-3.0, 0.0, 0.0), (4.0, 0.0), num_robots=2)
+    rename = RenameTransform(in_keys=["pose", "goal_xy", ("lidar", "ranges"), ("nav", "goal_polar")],
+                             out_keys=["robot_pose", "target_xy", "scan", "target_polar"],
+                             create_copy=True)
+    ltp = LTPGoal(LTPConfig(), beam_angles=beam_angles(180), max_range=10.0,
+                  pose_key="robot_pose", goal_key="target_xy", ranges_key="scan",
+                  goal_polar_key="target_polar", prefix="waypoints")
+    env = TransformedEnv(base, Compose(rename, ltp))
+    td = env.reset()
+    assert td["waypoints", "candidates"].shape == (2, 10, 2)
+    torch.testing.assert_close(td["target_polar"],
+                               goal_polar(td["robot_pose"], td["waypoints", "selected"]))
+    # the original key is untouched: only the renamed copy carries the LTP
+    torch.testing.assert_close(td["nav", "goal_polar"], goal_polar(td["pose"], td["goal_xy"]))
