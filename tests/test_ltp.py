@@ -272,7 +272,8 @@ def test_ltp_goal_on_renamed_keys_with_explicit_sensor():
 
     arena = make_arena(boxes=[(2.0, 0.0, 0.1, 1.0, 0.0)], half=6.0)
     base = fixed_env(arena, (-3.0, 0.0, 0.0), (4.0, 0.0), num_robots=2)
-    rename = RenameTransform(in_keys=["pose", "goal_xy", ("lidar", "ranges"), ("nav", "goal_polar")],
+    rename = RenameTransform(in_keys=["pose", "goal_xy", ("lidar", "ranges"),
+                                      ("nav", "goal_polar")],
                              out_keys=["robot_pose", "target_xy", "scan", "target_polar"],
                              create_copy=True)
     ltp = LTPGoal(LTPConfig(), beam_angles=beam_angles(180), max_range=10.0,
