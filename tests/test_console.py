@@ -7,6 +7,7 @@ import os
 
 import numpy as np
 import pytest
+from tensordict import TensorDict
 
 os.environ["SDL_VIDEODRIVER"] = "dummy"
 
@@ -81,3 +82,60 @@ def test_headless_session_writes_frames_and_a_replayable_recording(tmp_path):
     assert any(c >= 0 for s in steps for c in s["ltp_choice"])
     replay = ReplayOperator(record)
     assert len(replay._steps) == 12
+
+
+def test_headless_live_training_learns_in_the_background(tmp_path):
+    import torch
+
+    from hmrl.console.app import main
+    from hmrl.training.policy import load_actor
+
+    run_dir = tmp_path / "live"
+    main(["--mode", "train", "--headless", "--steps", "150", "--run-dir", str(run_dir),
+          "human=expert", "human.simulated.bout_probability=0.2", "algo.init_random_frames=40",
+          "algo.batch_size=16", "algo.utd_ratio=1.0", "model.actor_widths=[32,32]",
+          "model.critic_widths=[32,32]", "algo.buffer_size=1000", "train.torch_threads=1"])
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert summary["frames"] == 150
+    # the learner ran beside the control loop (it may lag a little behind the 110 owed)
+    assert 20 <= summary["updates"] <= 110
+    actor = load_actor(run_dir / "actor.pt")
+    out = actor(TensorDict({"observation": torch.zeros(1, 24)}, [1]))
+    assert out["action"].shape == (1, 2)
+
+
+def test_background_learner_feeds_the_control_actor():
+    import time
+
+    import torch
+    from torchrl.data import Bounded
+
+    from hmrl.training import AlgoConfig, make_replay_buffer
+    from hmrl.training.interactive import BackgroundLearner
+    from hmrl.training.td3 import make_td3
+
+    from .test_training import compose_run
+
+    cfg = compose_run("model.actor_widths=[16,16]", "model.critic_widths=[16,16]")
+    td3 = make_td3(Bounded(-1.0, 1.0, shape=(2,)), cfg.model, cfg.algo, state_dim=24)
+    algo = AlgoConfig(batch_size=8, buffer_size=100, init_random_frames=0, utd_ratio=1.0)
+    buffer = make_replay_buffer(algo)
+    n = 32
+    buffer.extend(TensorDict({
+        "observation": torch.randn(n, 24), "action": torch.rand(n, 2) * 2 - 1,
+        ("next", "observation"): torch.randn(n, 24), ("next", "reward"): torch.randn(n, 1),
+        ("next", "done"): torch.zeros(n, 1, dtype=torch.bool),
+        ("next", "terminated"): torch.zeros(n, 1, dtype=torch.bool),
+        ("next", "truncated"): torch.zeros(n, 1, dtype=torch.bool)}, [n]))
+    learner = BackgroundLearner(td3, buffer, algo, publish_every=5)
+    before = {k: v.clone() for k, v in learner.actor_state().items()}
+    learner.start()
+    learner.offer(20, 20)
+    for _ in range(500):
+        if learner.updates >= 20:
+            break
+        time.sleep(0.01)
+    learner.stop()
+    assert learner.updates == 20
+    after = learner.actor_state()
+    assert any(not torch.equal(before[k], after[k]) for k in before)

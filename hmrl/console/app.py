@@ -7,7 +7,11 @@ Modes (each is a set of Hydra overrides; more overrides after them win):
 * ``hmdrl`` — the HM-DRL decision phase: a trained policy drives to local target points and
   the person picks LTPs with the keys 0-9 (``experiment=hmdrl human=keyboard``; needs
   ``--checkpoint``); arrows steer too (fused with w_m);
-* ``watch`` — a trained policy alone (``--checkpoint``; add ``ltp=paper`` for LTP-DRL).
+* ``watch`` — a trained policy alone (``--checkpoint``; add ``ltp=paper`` for LTP-DRL);
+* ``train`` — H-MCDM training with the person in the loop (``experiment=hmcdm_1h
+  human=gamepad train.num_robots=1``): one robot steps in real time while the TD3 updates run
+  in a background thread (:class:`~hmrl.training.interactive.LiveTrainer`), so the window and
+  the control loop never wait for the learner; on quit the policy goes to ``--run-dir``.
 
 Window keys: space pauses, ``+``/``-`` double/halve the speed (real time = the env's dt per
 step), Esc or closing the window quits; the digit and arrow keys go to the operator.
@@ -34,12 +38,14 @@ MODES = {
     "drive": ["experiment=human_only", "human=keyboard"],
     "hmdrl": ["experiment=hmdrl", "human=keyboard"],
     "watch": [],
+    "train": ["experiment=hmcdm_1h", "human=gamepad", "train.num_robots=1"],
 }
 
 
 def build(mode: str, overrides: list[str], checkpoint: str | None, seed: int,
-          record: str | None = None):
-    """The env (one robot), its policy and the composed run config for a console mode."""
+          record: str | None = None, run_dir: str | None = None):
+    """For a console mode: ``(env, reset, step, finish, cfg)`` — ``step(td)`` returns
+    ``(out, next_td)`` like ``env.step_and_maybe_reset``; ``finish()`` returns a summary."""
     from hydra import compose, initialize_config_dir
 
     from hmrl.cli import _conf_dir, run_config
@@ -52,6 +58,11 @@ def build(mode: str, overrides: list[str], checkpoint: str | None, seed: int,
     extra = [f"seed={seed}"] + ([f"++human.record_file={record}"] if record else [])
     with initialize_config_dir(version_base="1.3", config_dir=_conf_dir()):
         cfg = run_config(compose("config", overrides=[*MODES[mode], *overrides, *extra]))
+    if mode == "train":
+        from hmrl.training.interactive import LiveTrainer
+
+        trainer = LiveTrainer(cfg, run_dir or f"outputs/{cfg.name}_live/seed{seed}")
+        return trainer.env, trainer.reset, trainer.step, trainer.close, cfg
     env = make_env(1, cfg.env, seed=seed)
     if cfg.fusion.mode != "none":
         add_human_transforms(env, cfg.fusion, cfg.human, seed)
@@ -66,7 +77,15 @@ def build(mode: str, overrides: list[str], checkpoint: str | None, seed: int,
         policy = load_actor(checkpoint)
     else:
         raise SystemExit(f"hmrl-teleop: mode {mode} needs --checkpoint (an actor.pt)")
-    return env, policy, cfg
+
+    def step(td):
+        return env.step_and_maybe_reset(policy(td))
+
+    def finish():
+        env.close()
+        return {}
+
+    return env, env.reset, step, finish, cfg
 
 
 def _operator(env):
@@ -90,10 +109,11 @@ def run(args) -> dict:
     from hmrl.console.view import ConsoleView, frame_state
     from hmrl.human.devices import RecordingOperator
 
-    env, policy, cfg = build(args.mode, args.overrides, args.checkpoint, args.seed, args.record)
+    env, reset, step, finish, cfg = build(args.mode, args.overrides, args.checkpoint, args.seed,
+                                          args.record, args.run_dir)
     base = env.base_env
     pygame.display.init()
-    td = env.reset()
+    td = reset()
     view = ConsoleView(base.scenarios[0].arena.bounds)
     screen = None if args.headless else pygame.display.set_mode(view.size)
     if screen is not None:
@@ -112,7 +132,9 @@ def run(args) -> dict:
     summary = {"steps": 0, "episodes": 0, "outcomes": [], "frames": 0}
     view.observe(frame_state(td, base.beam_angles, cfg.env.lidar.max_range, 0))
     step_in_episode = 0
-    with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
+    exploration = ExplorationType.RANDOM if args.mode == "train" else \
+        ExplorationType.DETERMINISTIC
+    with set_exploration_type(exploration):
         while running:
             tick = time.perf_counter()
             if pygame.event.get(pygame.QUIT):
@@ -131,7 +153,8 @@ def run(args) -> dict:
             if paused:
                 time.sleep(0.05)
                 continue
-            out, td = env.step_and_maybe_reset(policy(td))
+            with torch.no_grad():
+                out, td = step(td)
             nxt = out["next"]
             step_in_episode += 1
             summary["steps"] += 1
@@ -175,7 +198,7 @@ def run(args) -> dict:
         writer.close()
     if recorder is not None:
         recorder.close()
-    env.close()
+    summary.update(finish())
     pygame.display.quit()
     return summary
 
@@ -192,6 +215,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--frames", default=None, help="write PNG frames into this folder")
     parser.add_argument("--video", default=None, help="write an MP4 (imageio[ffmpeg])")
     parser.add_argument("--record", default=None, help="record the session (JSONL)")
+    parser.add_argument("--run-dir", default=None, help="train mode: where the policy goes")
     args, overrides = parser.parse_known_args(argv)
     args.overrides = overrides
     print(run(args))
