@@ -139,3 +139,17 @@ def test_background_learner_feeds_the_control_actor():
     assert learner.updates == 20
     after = learner.actor_state()
     assert any(not torch.equal(before[k], after[k]) for k in before)
+
+
+def test_headless_video(tmp_path):
+    imageio = pytest.importorskip("imageio.v2", reason="MP4 needs the video extra")
+    from hmrl.console.app import main
+
+    video = tmp_path / "episode.mp4"
+    main(["--mode", "drive", "--headless", "--steps", "15", "--video", str(video),
+          "human=oracle"])
+    reader = imageio.get_reader(video)
+    frames = [f for f in reader]
+    assert len(frames) == 15
+    height, width, _ = frames[0].shape
+    assert width % 16 == 0 and height % 16 == 0 and width > 300

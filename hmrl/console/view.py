@@ -66,9 +66,10 @@ class ConsoleView:
         self.scale = pixels_per_metre
         self.margin, self.banner_height, self.status_height = margin, banner_height, status_height
         xmin, ymin, xmax, ymax = self.bounds
-        self.size = (int((xmax - xmin) * self.scale) + 2 * margin,
-                     int((ymax - ymin) * self.scale) + 2 * margin + banner_height
-                     + status_height)
+        width = int((xmax - xmin) * self.scale) + 2 * margin
+        height = int((ymax - ymin) * self.scale) + 2 * margin + banner_height + status_height
+        # multiples of 16: video codecs want whole macro-blocks
+        self.size = (-(-width // 16) * 16, -(-height // 16) * 16)
         self.font = pygame.font.Font(None, 24)
         self.big_font = pygame.font.Font(None, 30)
         self.layer = pygame.Surface(self.size)  # the revealed map, drawn once per return
