@@ -286,3 +286,18 @@ def test_ltp_goal_on_renamed_keys_with_explicit_sensor():
                                goal_polar(td["robot_pose"], td["waypoints", "selected"]))
     # the original key is untouched: only the renamed copy carries the LTP
     torch.testing.assert_close(td["nav", "goal_polar"], goal_polar(td["pose"], td["goal_xy"]))
+
+
+@pytest.mark.parametrize("goal_first", [True, False])
+def test_goal_in_reach_ends_a_human_choice_unless_configured(goal_first):
+    arena = make_arena(boxes=[(0.0, 3.0, 2.0, 0.1, 0.0)], half=6.0)
+    env, _ = ltp_env(arena, (0.0, 0.0, 0.0), (2.0, 0.3),
+                     config=LTPConfig(goal_over_human=goal_first))
+    td = env.reset()
+    assert not td["ltp", "engaged"].any() and td["ltp", "shown"][0, 0]  # the goal drives
+    td["action"] = torch.tensor([[-1.0, 0.0]])
+    td["human", "ltp_choice"] = torch.tensor([[0]])
+    out = env.step(td)["next"]
+    assert bool(out["ltp", "pressed"][0])
+    assert bool(out["ltp", "engaged"][0]) is not goal_first
+    assert bool(out["ltp", "human"][0]) is not goal_first

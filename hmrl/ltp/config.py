@@ -24,6 +24,8 @@ class LTPConfig:
     ``corridor`` free up to it, or whenever it is within ``near_distance``; otherwise the best
     LTP (the goal too when none is stored). ``switch_margin`` > 0 keeps the current LTP until
     another one scores at least that much lower (0: argmin every step, as Algorithm 2).
+    ``goal_over_human``: when the goal may drive directly, it does, and a human LTP choice in
+    force is dropped (False: a human choice overrides even that).
     """
 
     enabled: bool = False
@@ -48,6 +50,7 @@ class LTPConfig:
     corridor: float = 0.3
     near_distance: float = 0.0
     switch_margin: float = 0.0
+    goal_over_human: bool = True
 
     def __post_init__(self) -> None:
         positive = ("close_angle", "close_radius", "far_angle", "far_radius", "gap_threshold",

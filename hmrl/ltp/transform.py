@@ -21,7 +21,7 @@ a key press took effect this step, and ``("ltp",
 Human choice: an integer ``choice_key`` (default ``("human", "ltp_choice")``, -1 = none) in
 the action TensorDict selects the candidate shown as that number at the previous step; it
 takes effect in this step's decision and stays in force until that point is visited or
-removed.
+removed, or until the goal itself may drive (``goal_over_human``).
 """
 
 from __future__ import annotations
@@ -156,7 +156,6 @@ class LTPGoal(Transform):
             self._human = torch.where(pressed, self._shown[rows, kk], self._human)
         alive = self._human >= 0
         alive[alive.clone()] = mem.valid[rows[alive], self._human[alive]]
-        self._human = torch.where(alive, self._human, -1)
         # 4. scores, the top k, and the decision
         scores = ltp_scores(mem.xy, pose, goal, mem.near_obstacle, cfg.w1, cfg.w2,
                             cfg.obstacle_penalty)
@@ -169,6 +168,9 @@ class LTPGoal(Transform):
             best = torch.where(kept, self._selected, best)
         direct = goal_in_sight(ranges, beams, pose, goal, cfg.direct_distance, cfg.corridor)
         direct |= torch.linalg.vector_norm(goal - pose[:, :2], dim=-1) <= cfg.near_distance
+        if cfg.goal_over_human:
+            alive &= ~direct  # the goal in reach ends a human choice
+        self._human = torch.where(alive, self._human, -1)
         chosen = torch.where(direct | (best < 0), -1, best)
         chosen = torch.where(alive, self._human, chosen)
         target = torch.where((chosen >= 0)[:, None], mem.xy[rows, chosen.clamp(min=0)], goal)
