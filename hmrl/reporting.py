@@ -152,8 +152,9 @@ def aggregate(records: list[EvalRecord]) -> list[Row]:
             n = int(rs[0].summary["episodes"])
             low, high = wilson_interval(round(rates[0] * n), n)
             success, ci = (rates[0], low, high), "episodes"
-        else:
-            success, ci = mean_ci(rates), "seeds"
+        else:  # a proportion: the interval is clipped to [0, 1]
+            mean, low, high = mean_ci(rates)
+            success, ci = (mean, max(0.0, low), min(1.0, high)), "seeds"
         extra = {}
         for key in ("takeover_rate", "ltp_share", "ltp_human_share", "ltp_presses"):
             if all(key in r.summary for r in rs):

@@ -24,6 +24,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--results", default="docs/results")
     parser.add_argument("--arena", nargs="*", default=None, help="only these arenas")
     parser.add_argument("--label", nargs="*", default=None, help="only these labels (order kept)")
+    parser.add_argument("--seed", type=int, nargs="*", default=None,
+                        help="only runs with these seeds (runs without a seed are kept)")
     parser.add_argument("--write", default=None, help="markdown file to update")
     parser.add_argument("--block", default="report",
                         help="marker name: <!-- BLOCK:start --> ... <!-- BLOCK:end -->")
@@ -32,6 +34,8 @@ def main(argv: list[str] | None = None) -> int:
     if not records:
         print(f"report: no evaluations under {args.results}", file=sys.stderr)
         return 1
+    if args.seed is not None:
+        records = [r for r in records if r.seed is None or r.seed in args.seed]
     rows = aggregate(records)
     if args.label:
         order = {label: i for i, label in enumerate(args.label)}
