@@ -76,38 +76,18 @@ def main(argv: list[str] | None = None) -> None:
 
 def _trajectory(args, compose):
     """One HM-DRL episode (evaluation scenario ``seed``) with the LTPs it drove to."""
-    import numpy as np
-    import torch
-    from torchrl.envs.utils import ExplorationType, set_exploration_type
-
     from hmrl.cli import run_config
-    from hmrl.envs import make_env, make_scenario_source
-    from hmrl.evaluation import EvaluationScenarios
-    from hmrl.human import add_human_transforms
-    from hmrl.ltp import add_ltp
+    from hmrl.evaluation import run_episode
     from hmrl.plots import trajectory
     from hmrl.training.policy import load_actor
 
     cfg = run_config(compose("config", overrides=[f"env={args.env}", "experiment=hmdrl",
                                                    f"seed={args.seed}"]))
-    scenarios = EvaluationScenarios(make_scenario_source(cfg.env.scenario), args.seed)
-    env = make_env(1, cfg.env, seed=args.seed, scenario_source=scenarios)
-    add_human_transforms(env, cfg.fusion, cfg.human, args.seed)
-    add_ltp(env, cfg.ltp)
-    with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
-        out = env.rollout(cfg.env.termination.max_steps, load_actor(HMCDM),
-                          break_when_any_done=True)
-    scenario = env.base_env.scenarios[0]
-    poses = torch.cat((out["pose"][0, :1], out["next", "pose"][0])).numpy()
-    engaged = out["next", "ltp", "engaged"][0, :, 0]
-    ltps = np.unique(out["next", "ltp", "selected"][0][engaged].numpy().round(3), axis=0)
-    info = out["next", "info"][0, -1]
-    outcome = next((k for k in ("success", "collision", "timeout") if bool(info[k])), "running")
-    presses = int(out["next", "ltp", "pressed"].sum())
-    env.close()
-    return trajectory(scenario.arena, poses, scenario.goal, args.out / "trajectory", ltps=ltps,
-                      title=f"HM-DRL, scenario {args.seed}: {outcome} in {out.shape[-1]} steps, "
-                            f"{presses} LTP key presses")
+    ep = run_episode(cfg, load_actor(HMCDM), args.seed)
+    return trajectory(ep["arena"], ep["poses"], ep["goal"], args.out / "trajectory",
+                      ltps=ep["ltps"],
+                      title=f"HM-DRL, scenario {args.seed}: {ep['outcome']} in {ep['steps']} "
+                            f"steps, {ep['presses']} LTP key presses")
 
 
 if __name__ == "__main__":

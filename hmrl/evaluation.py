@@ -22,7 +22,7 @@ from torchrl.envs.utils import ExplorationType, set_exploration_type
 
 from hmrl.envs import EnvConfig, Scenario, make_env, make_scenario_source
 
-__all__ = ["EVAL_NAMESPACE", "EvaluationResult", "EvaluationScenarios", "evaluate"]
+__all__ = ["EVAL_NAMESPACE", "EvaluationResult", "EvaluationScenarios", "evaluate", "run_episode"]
 
 #: Mixed into every evaluation scenario's seed; training seeds never contain it.
 EVAL_NAMESPACE = 0x45_56_41_4C  # "EVAL"
@@ -200,3 +200,36 @@ def _epoch_rows(episodes: list[dict], epochs: int) -> list[dict]:
             "local_optima": sum(ep["stuck"] for ep in eps),
         })
     return out
+
+
+def run_episode(cfg, policy, scenario_index: int = 0) -> dict:
+    """One episode of evaluation scenario ``scenario_index`` under a :class:`RunConfig` (its
+    env, and its operator and LTPs when ``eval.with_human`` / ``ltp.enabled``), for figures.
+
+    Returns ``arena``, ``goal``, ``poses`` ``[T + 1, 3]`` (world frame), ``ltps`` (the LTPs
+    driven to, ``[K, 2]``, or None), ``outcome``, ``steps`` and ``presses`` (LTP key presses).
+    """
+    env = make_env(1, cfg.env, seed=cfg.seed, scenario_source=EvaluationScenarios(
+        make_scenario_source(cfg.env.scenario), scenario_index))
+    if cfg.eval.with_human and cfg.fusion.mode != "none":
+        from hmrl.human import add_human_transforms
+
+        add_human_transforms(env, cfg.fusion, cfg.human, cfg.seed)
+    from hmrl.ltp import add_ltp
+
+    add_ltp(env, cfg.ltp)
+    with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
+        out = env.rollout(cfg.env.termination.max_steps, policy, break_when_any_done=True)
+    scenario = env.base_env.scenarios[0]
+    nxt = out["next"][0]
+    ltps, presses = None, 0
+    if cfg.ltp.enabled:
+        engaged = nxt["ltp", "engaged"][:, 0]
+        ltps = np.unique(nxt["ltp", "selected"][engaged].numpy().round(3), axis=0)
+        presses = int(nxt["ltp", "pressed"].sum())
+    last = nxt["info"][-1]
+    env.close()
+    return {"arena": scenario.arena, "goal": scenario.goal,
+            "poses": torch.cat((out["pose"][0, :1], nxt["pose"])).numpy(), "ltps": ltps,
+            "outcome": next((k for k in OUTCOMES if bool(last[k])), "running"),
+            "steps": out.shape[-1], "presses": presses}

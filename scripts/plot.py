@@ -28,39 +28,19 @@ def _pairs(items: list[str]) -> dict[str, str]:
 
 
 def _trajectory(args) -> None:
-    import numpy as np
-    import torch
     from hydra import compose, initialize_config_dir
-    from torchrl.envs.utils import ExplorationType, set_exploration_type
 
     from hmrl.cli import _conf_dir, run_config
-    from hmrl.envs import make_env, make_scenario_source
-    from hmrl.evaluation import EvaluationScenarios
-    from hmrl.ltp import add_ltp
+    from hmrl.evaluation import run_episode
     from hmrl.plots import trajectory
     from hmrl.training.policy import load_actor
 
     with initialize_config_dir(version_base="1.3", config_dir=_conf_dir()):
         cfg = run_config(compose("config", overrides=args.overrides))
-    scenarios = EvaluationScenarios(make_scenario_source(cfg.env.scenario),
-                                    first_index=args.scenario)
-    env = make_env(1, cfg.env, seed=cfg.seed, scenario_source=scenarios)
-    add_ltp(env, cfg.ltp)
-    actor = load_actor(args.checkpoint)
-    with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
-        out = env.rollout(cfg.env.termination.max_steps, actor, break_when_any_done=True)
-    base = env.base_env
-    scenario = base.scenarios[0]
-    poses = torch.cat((out["pose"][0, :1], out["next", "pose"][0])).numpy()
-    ltps = None
-    if cfg.ltp.enabled:
-        engaged = out["next", "ltp", "engaged"][0, :, 0]
-        ltps = np.unique(out["next", "ltp", "selected"][0][engaged].numpy().round(3), axis=0)
-    info = out["next", "info"][0, -1]
-    outcome = next((k for k in ("success", "collision", "timeout") if bool(info[k])), "running")
-    title = f"scenario {args.scenario}: {outcome} in {out.shape[-1]} steps"
-    paths = trajectory(scenario.arena, poses, scenario.goal, args.out, ltps=ltps, title=title)
-    print(*paths)
+    ep = run_episode(cfg, load_actor(args.checkpoint), args.scenario)
+    title = f"scenario {args.scenario}: {ep['outcome']} in {ep['steps']} steps"
+    print(*trajectory(ep["arena"], ep["poses"], ep["goal"], args.out, ltps=ep["ltps"],
+                      title=title))
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -257,20 +257,25 @@ class SimulatedOperator:
         """Distance (m) from each cell to the nearest obstacle on the operator's map,
         saturated at ``comfort_distance``, and the grid's origin (world frame)."""
         cfg = self.config
-        arena = self.env.scenarios[i].arena
-        xmin, ymin, xmax, ymax = arena.bounds
-        origin = (xmin, ymin)
-        w = int(math.ceil((xmax - xmin) / cfg.resolution))
-        h = int(math.ceil((ymax - ymin) / cfg.resolution))
         up_to = max(cfg.comfort_distance, cfg.inflation + cfg.resolution)
         if cfg.map == "true":
-            ys = ymin + (np.arange(h) + 0.5) * cfg.resolution
-            xs = xmin + (np.arange(w) + 0.5) * cfg.resolution
-            pts = np.stack(np.meshgrid(xs, ys), axis=-1)
-            return np.minimum(arena.clearance(pts), up_to), origin
-        if fresh or self._hits[i] is None:
-            self._hits[i] = np.zeros((h, w), dtype=bool)  # nothing seen yet: all free
-        return obstacle_distance(self._hits[i], cfg.resolution, up_to), origin
+            clearance, origin = self._true_clearance(i)
+            return np.minimum(clearance, up_to), origin
+        xmin, ymin, xmax, ymax = self.env.scenarios[i].arena.bounds
+        if fresh or self._hits[i] is None:  # nothing seen yet: all free
+            self._hits[i] = np.zeros((int(math.ceil((ymax - ymin) / cfg.resolution)),
+                                      int(math.ceil((xmax - xmin) / cfg.resolution))), bool)
+        return obstacle_distance(self._hits[i], cfg.resolution, up_to), (xmin, ymin)
+
+    def _true_clearance(self, i: int) -> tuple[np.ndarray, tuple[float, float]]:
+        """Exact distance (m) from every grid cell centre to the real obstacles, and the
+        grid's origin (world frame)."""
+        res = self.config.resolution
+        arena = self.env.scenarios[i].arena
+        xmin, ymin, xmax, ymax = arena.bounds
+        ys = ymin + (np.arange(int(math.ceil((ymax - ymin) / res))) + 0.5) * res
+        xs = xmin + (np.arange(int(math.ceil((xmax - xmin) / res))) + 0.5) * res
+        return arena.clearance(np.stack(np.meshgrid(xs, ys), axis=-1)), (xmin, ymin)
 
     def _plan(self, i: int, fresh: bool = False) -> None:
         cfg = self.config
@@ -451,15 +456,9 @@ class SimulatedOperator:
     def _true_field(self, i: int):
         """Cost-to-go to the goal on the true map (once per episode)."""
         if self._true_fields[i] is None:
-            cfg = self.config
-            arena = self.env.scenarios[i].arena
-            xmin, ymin, xmax, ymax = arena.bounds
-            w = int(math.ceil((xmax - xmin) / cfg.resolution))
-            h = int(math.ceil((ymax - ymin) / cfg.resolution))
-            ys = ymin + (np.arange(h) + 0.5) * cfg.resolution
-            xs = xmin + (np.arange(w) + 0.5) * cfg.resolution
-            free = arena.clearance(np.stack(np.meshgrid(xs, ys), axis=-1)) > cfg.inflation
-            goal = self._cell(np.asarray(self.env.scenarios[i].goal), (xmin, ymin), free.shape)
-            self._true_fields[i] = (cost_to_go(free, goal, cfg.resolution), (xmin, ymin),
+            clearance, origin = self._true_clearance(i)
+            free = clearance > self.config.inflation
+            goal = self._cell(np.asarray(self.env.scenarios[i].goal), origin, free.shape)
+            self._true_fields[i] = (cost_to_go(free, goal, self.config.resolution), origin,
                                     free.shape)
         return self._true_fields[i]

@@ -96,7 +96,6 @@ class LTPGoal(Transform):
         self.memory = LTPMemory.empty(n, self.config.capacity)
         self.spent = LTPMemory.empty(n, self.config.capacity)  # visited or unreachable
         self._selected = torch.full((n,), -1, dtype=torch.int64)
-        self._target = torch.zeros(n, 2)
         self._steps_on = torch.zeros(n, dtype=torch.int64)
         self._human = torch.full((n,), -1, dtype=torch.int64)
         self._shown = torch.zeros(n, self.config.top_k, dtype=torch.int64)
@@ -176,7 +175,7 @@ class LTPGoal(Transform):
         target = torch.where((chosen >= 0)[:, None], mem.xy[rows, chosen.clamp(min=0)], goal)
         same = (chosen >= 0) & (chosen == self._selected) & ~remove[rows, chosen.clamp(min=0)]
         self._steps_on = torch.where(same, self._steps_on + 1, 0)
-        self._selected, self._target = chosen, target
+        self._selected = chosen
         self._shown, self._shown_ok = index, ok
         shown_scores = torch.where(ok, torch.gather(scores, 1, index), torch.inf)
         return {
@@ -233,7 +232,7 @@ class LTPGoal(Transform):
         m = self.memory
         return {"xy": m.xy.clone(), "valid": m.valid.clone(), "near": m.near_obstacle.clone(),
                 "spent_xy": self.spent.xy.clone(), "spent_valid": self.spent.valid.clone(),
-                "selected": self._selected.clone(), "target": self._target.clone(),
+                "selected": self._selected.clone(),
                 "steps_on": self._steps_on.clone(), "human": self._human.clone(),
                 "shown": self._shown.clone(), "shown_ok": self._shown_ok.clone()}
 
@@ -244,7 +243,7 @@ class LTPGoal(Transform):
                                                             saved["near"][keep])
         self.spent.xy[keep], self.spent.valid[keep] = (saved["spent_xy"][keep],
                                                       saved["spent_valid"][keep])
-        for name in ("selected", "target", "steps_on", "human", "shown", "shown_ok"):
+        for name in ("selected", "steps_on", "human", "shown", "shown_ok"):
             getattr(self, "_" + name)[keep] = saved[name][keep]
 
     def transform_observation_spec(self, observation_spec: Composite) -> Composite:
