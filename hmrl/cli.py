@@ -132,6 +132,10 @@ def _evaluate(run, out_dir: Path) -> None:
                       fusion=run.fusion if with_human else None, human=run.human, ltp=run.ltp)
     target = Path(run.eval.out_dir) if run.eval.out_dir else out_dir
     result.write(target)
+    # what produced these numbers (checkpoint, env noise seed, env/fusion/human/LTP settings)
+    from hmrl.config import to_dict
+
+    (target / "eval_config.json").write_text(json.dumps(to_dict(run), indent=2) + "\n")
     policy = run.eval.scripted or run.eval.checkpoint or "operator alone"
     print(json.dumps({"policy": policy, **result.summary}))
 

@@ -8,24 +8,26 @@ evaluated as ``ltp_drl_on_<run>/`` and ``hmdrl_on_<run>/``. Finished evaluations
 reported at the end and the others still run. Then ``python scripts/report.py --results DIR``.
 
 Run: ``python scripts/evaluate_runs.py DIR [--env standard trap_field] [--ltp]
-[--epochs 20 --episodes 50] [extra Hydra overrides ...]``.
+[--epochs 20 --episodes 50] [--seed 0] [extra Hydra overrides ...]``.
 """
 
 from __future__ import annotations
 
 import argparse
-import re
 import sys
 import traceback
 from pathlib import Path
 
 
-def jobs(root: Path, arenas: list[str], ltp: bool):
-    """(output folder, Hydra overrides) for every evaluation to do."""
+def jobs(root: Path, arenas: list[str], ltp: bool, seed: int = 0):
+    """(output folder, Hydra overrides) for every evaluation to do.
+
+    Every run is evaluated with the same env noise ``seed`` (not its training seed), so that
+    all runs meet the same scenarios *and* the same noise: their episodes pair one to one.
+    """
     for actor in sorted(root.glob("*/actor.pt")):
         run = actor.parent
-        seed = re.search(r"_seed(\d+)$", run.name)
-        base = [f"eval.checkpoint={actor}", f"seed={seed[1] if seed else 0}"]
+        base = [f"eval.checkpoint={actor}", f"seed={seed}"]
         variants = [(run, [])]
         if ltp and run.name.startswith("hmcdm"):
             variants += [(root / f"ltp_drl_on_{run.name}", ["experiment=ltp_drl"]),
@@ -46,10 +48,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--ltp", action="store_true")
     parser.add_argument("--epochs", type=int, default=20)
     parser.add_argument("--episodes", type=int, default=50)
+    parser.add_argument("--seed", type=int, default=0,
+                        help="env noise seed of every evaluation (the same for all runs)")
     parser.add_argument("--force", action="store_true")
     parser.add_argument("overrides", nargs="*")
     args = parser.parse_intermixed_args(argv)
-    todo = list(jobs(args.root, args.env, args.ltp))
+    todo = list(jobs(args.root, args.env, args.ltp, args.seed))
     if not todo:
         print(f"evaluate_runs: no */actor.pt under {args.root}", file=sys.stderr)
         return 1

@@ -75,5 +75,9 @@ def test_evaluate_runs_covers_every_checkpoint_and_resumes(tmp_path):
     hmdrl = json.loads((tmp_path / "hmdrl_on_hmcdm_x_seed0/eval_standard/summary.json")
                        .read_text())
     assert "ltp_human_share" in hmdrl and hmdrl["episodes"] == 2
+    # every run meets the same env noise (seed 0), whatever its training seed
+    record = json.loads((tmp_path / "basic_drl_x_seed1/eval_standard/eval_config.json")
+                        .read_text())
+    assert record["seed"] == 0 and record["eval"]["checkpoint"].endswith("seed1/actor.pt")
     again = subprocess.run(args, capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert again.returncode == 0 and again.stdout.count("skip (done)") == 4
