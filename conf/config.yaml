@@ -36,7 +36,8 @@ hydra:
         kv_sep: "="
         item_sep: ","
         exclude_keys: [seed, experiment, logger.progress_bar, hydra.sweep.dir, eval.out_dir,
-                       eval.checkpoint, hydra/launcher, hydra.launcher.n_jobs]
+                       eval.checkpoint, hydra/launcher, hydra.launcher.n_jobs,
+                       train.torch_threads, ablation]
   callbacks:
     # at the end of a multirun: which jobs failed and why (sweep_report.json in the sweep dir)
     sweep_report:

@@ -35,12 +35,12 @@ def _register_resolvers() -> None:
         OmegaConf.register_new_resolver("hmrl_suffix", lambda s: f"_{s}" if s else "")
 
 
-def _hydra_main(task):
+def _hydra_main(task, config_name: str = "config"):
     import hydra
 
     _register_resolvers()
 
-    @hydra.main(version_base="1.3", config_path=_conf_dir(), config_name="config")
+    @hydra.main(version_base="1.3", config_path=_conf_dir(), config_name=config_name)
     def _main(cfg) -> None:
         from hydra.core.hydra_config import HydraConfig
         from hydra.types import RunMode
@@ -147,4 +147,4 @@ def train_main() -> None:
 
 def eval_main() -> None:
     """``hmrl-eval eval.checkpoint=PATH [env=...] [eval.epochs=E eval.episodes_per_epoch=K]``"""
-    _hydra_main(_evaluate)()
+    _hydra_main(_evaluate, "eval")()  # conf/eval.yaml: its own output folders

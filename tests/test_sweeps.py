@@ -81,3 +81,55 @@ def test_evaluate_runs_covers_every_checkpoint_and_resumes(tmp_path):
     assert record["seed"] == 0 and record["eval"]["checkpoint"].endswith("seed1/actor.pt")
     again = subprocess.run(args, capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert again.returncode == 0 and again.stdout.count("skip (done)") == 4
+
+
+ABLATIONS = sorted(p.stem for p in (CONF / "ablation").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("ablation", ABLATIONS)
+def test_every_ablation_composes_with_each_swept_value(ablation):
+    """Each ablation's sweeper params name real options: every value composes and validates."""
+    from omegaconf import OmegaConf
+
+    from hmrl.cli import run_config
+
+    primary = "eval" if ablation.startswith(("ltp", "sltp")) else "config"
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        cfg = compose(primary, overrides=[f"+ablation={ablation}"], return_hydra_config=True)
+        params = OmegaConf.to_container(cfg.hydra.sweeper.params)
+        assert params, f"{ablation}: no hydra.sweeper.params"
+        swept = {k: str(v).split(",") for k, v in params.items()}
+        for key, values in swept.items():
+            fixed = [f"{k}={v[0]}" for k, v in swept.items() if k != key]
+            for value in values:
+                run = run_config(compose(primary, overrides=[*fixed, f"{key}={value}"]))
+                assert run.name  # the experiment was applied
+                if key.count(".") == 1:  # a field: the value reached the run config
+                    group, name = key.split(".")
+                    got = getattr(getattr(run, group), name)
+                    assert str(got) == value or float(got) == float(value), (key, got)
+
+
+def test_hmrl_eval_writes_its_own_folders_in_the_report_layout(tmp_path):
+    """hmrl-eval never writes into a training run's folder; its multirun jobs land in
+    <variant>_seed<k>/eval_<arena>/, which scripts/report.py reads."""
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        cfg = compose("eval", overrides=["experiment=hmcdm"], return_hydra_config=True)
+    assert cfg.hydra.run.dir.startswith("outputs/eval/")
+    bin_dir = Path(sys.executable).parent
+    sweep = tmp_path / "sweep"
+    out = subprocess.run(
+        [str(bin_dir / "hmrl-eval"), "-m", "eval.scripted=gap_follower", "env=trap_field",
+         "eval.epochs=1", "eval.episodes_per_epoch=2", "eval.num_robots=2",
+         "env.termination.max_steps=40", "hydra/launcher=basic", f"hydra.sweep.dir={sweep}"],
+        capture_output=True, text=True, timeout=300, cwd=tmp_path,
+        env={"RL_WARNINGS": "0", "PATH": str(bin_dir)})
+    assert out.returncode == 0, out.stderr[-2000:]
+    (summary,) = sweep.glob("*/eval_trap_field/summary.json")
+    label = "basic_drl_env.termination.max_steps=40,eval.scripted=gap_follower"
+    assert summary.parent.parent.name == f"{label}_seed0"
+    table = subprocess.run([sys.executable, str(ROOT / "scripts/report.py"), "--results",
+                            str(sweep)], capture_output=True, text=True, timeout=120)
+    assert table.returncode == 0, table.stderr
+    episodes = json.loads(summary.read_text())["episodes"]
+    assert f"| {label} | trap_field | 1 | {episodes} |" in table.stdout
