@@ -19,13 +19,17 @@ from pathlib import Path
 __all__ = [
     "PAPER_SUCCESS",
     "EvalRecord",
+    "Paired",
     "Row",
     "aggregate",
     "ema",
     "load_evaluations",
     "markdown_table",
     "mean_ci",
+    "paired_comparison",
+    "paired_table",
     "read_csv",
+    "sign_test",
     "wilson_interval",
     "write_between_markers",
 ]
@@ -194,6 +198,78 @@ def markdown_table(rows: list[Row], arenas: list[str] | None = None) -> str:
             f"{100 * row.local_optimum:.1f} | {'' if take is None else f'{100 * take:.1f}'} | "
             f"{'' if human is None else f'{100 * human:.1f}'} | "
             f"{'' if paper is None else f'{paper:.2f}'} |")
+    return "\n".join(lines) + "\n"
+
+
+def sign_test(wins: int, losses: int) -> float:
+    """Exact two-sided sign test: the probability, if both were equally good, of a split of the
+    discordant pairs at least this uneven (ties, i.e. concordant pairs, are left out)."""
+    if wins < 0 or losses < 0:
+        raise ValueError("sign_test needs non-negative counts")
+    n, k = wins + losses, min(wins, losses)
+    if n == 0:
+        return 1.0
+    tail = sum(math.comb(n, i) for i in range(k + 1)) / 2**n
+    return min(1.0, 2 * tail)
+
+
+@dataclass
+class Paired:
+    """``a`` vs ``b`` on the same evaluation episodes (scenario and noise), pooled over the
+    seeds both have: episodes only ``a`` solved, only ``b`` solved, and per seed the success
+    difference a - b."""
+
+    a: str
+    b: str
+    arena: str
+    seeds: list[int]
+    episodes: int
+    a_only: int
+    b_only: int
+    differences: list[float]
+
+    @property
+    def p_value(self) -> float:
+        return sign_test(self.a_only, self.b_only)
+
+
+def _successes(record: EvalRecord) -> dict[int, bool]:
+    path = record.path / "episodes.csv"
+    if not path.exists():
+        raise ValueError(f"{record.path}: no episodes.csv to pair episodes with")
+    return {int(r["episode"]): r["outcome"] == "success" for r in read_csv(path)}
+
+
+def paired_comparison(records: list[EvalRecord], a: str, b: str, arena: str) -> Paired:
+    """Pair the episodes of labels ``a`` and ``b`` on ``arena`` seed by seed (episode j of both
+    is evaluation scenario j under the same env noise when both ran with the same eval seed)."""
+    by_seed = {(r.label, r.seed): r for r in records if r.arena == arena}
+    seeds = sorted(s for (label, s) in by_seed if label == a and (b, s) in by_seed)
+    if not seeds:
+        raise ValueError(f"no seed with both {a!r} and {b!r} evaluated on {arena!r}")
+    episodes = a_only = b_only = 0
+    differences = []
+    for seed in seeds:
+        sa, sb = _successes(by_seed[a, seed]), _successes(by_seed[b, seed])
+        common = sorted(sa.keys() & sb.keys())
+        if not common:
+            raise ValueError(f"{a} and {b} (seed {seed}, {arena}) share no episode")
+        episodes += len(common)
+        a_only += sum(sa[j] and not sb[j] for j in common)
+        b_only += sum(sb[j] and not sa[j] for j in common)
+        differences.append(sum(sa[j] - sb[j] for j in common) / len(common))
+    return Paired(a, b, arena, seeds, episodes, a_only, b_only, differences)
+
+
+def paired_table(pairs: list[Paired]) -> str:
+    """Markdown table of paired comparisons (success differences in percentage points)."""
+    lines = ["| a vs b | arena | seeds | paired episodes | a - b per seed (points) | "
+             "only a solved | only b solved | sign test p |",
+             "|---|---|---|---|---|---|---|---|"]
+    for p in pairs:
+        diffs = " / ".join(f"{100 * d:+.1f}" for d in p.differences)
+        lines.append(f"| {p.a} vs {p.b} | {p.arena} | {len(p.seeds)} | {p.episodes} | {diffs} | "
+                     f"{p.a_only} | {p.b_only} | {p.p_value:.3g} |")
     return "\n".join(lines) + "\n"
 
 

@@ -6,6 +6,8 @@ Student-t interval (a 95 % Wilson interval over episodes when a label has one se
 collisions, local-optimum episodes, takeover rate, the LTP human share and the paper's figure.
 With ``--write`` the table replaces the block between ``<!-- report:start -->`` and
 ``<!-- report:end -->`` in that file (``--block NAME`` for ``<!-- NAME:start -->``).
+``--paired A:B ...`` adds, per arena, a paired comparison of labels A and B on the same
+evaluation episodes (pooled over their common seeds, exact sign test).
 
 Run: ``python scripts/report.py [--results docs/results] [--arena standard trap_field]
 [--write docs/results.md]``.
@@ -18,7 +20,14 @@ import sys
 
 
 def main(argv: list[str] | None = None) -> int:
-    from hmrl.reporting import aggregate, load_evaluations, markdown_table, write_between_markers
+    from hmrl.reporting import (
+        aggregate,
+        load_evaluations,
+        markdown_table,
+        paired_comparison,
+        paired_table,
+        write_between_markers,
+    )
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--results", default="docs/results")
@@ -26,6 +35,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--label", nargs="*", default=None, help="only these labels (order kept)")
     parser.add_argument("--seed", type=int, nargs="*", default=None,
                         help="only runs with these seeds (runs without a seed are kept)")
+    parser.add_argument("--paired", nargs="*", default=[], metavar="A:B",
+                        help="paired comparisons of two labels on the same episodes")
     parser.add_argument("--write", default=None, help="markdown file to update")
     parser.add_argument("--block", default="report",
                         help="marker name: <!-- BLOCK:start --> ... <!-- BLOCK:end -->")
@@ -42,6 +53,19 @@ def main(argv: list[str] | None = None) -> int:
         rows = sorted((r for r in rows if r.label in order),
                       key=lambda r: (r.arena, order[r.label]))
     table = markdown_table(rows, args.arena)
+    pairs = []
+    for spec in args.paired:
+        a, sep, b = spec.partition(":")
+        if not (sep and a and b):
+            parser.error(f"--paired wants LABEL_A:LABEL_B, got {spec!r}")
+        arenas = args.arena or sorted({r.arena for r in records})
+        try:
+            pairs += [paired_comparison(records, a, b, arena) for arena in arenas]
+        except ValueError as err:
+            print(f"report: --paired {spec}: {err}", file=sys.stderr)
+            return 1
+    if pairs:
+        table += "\n" + paired_table(pairs)
     print(table)
     if args.write:
         write_between_markers(args.write, table, args.block)

@@ -106,3 +106,40 @@ def test_plot_writes_png_and_svg(tmp_path):
         png, svg = out.with_suffix(".png"), out.with_suffix(".svg")
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 5000
         assert b"<svg" in svg.read_bytes()[:500]
+
+
+def test_sign_test_by_hand():
+    from hmrl.reporting import sign_test
+
+    # 5 vs 1 discordant pairs: P(<= 1 of 6) = (1 + 6) / 64, two-sided 14 / 64
+    assert sign_test(5, 1) == pytest.approx(14 / 64)
+    assert sign_test(1, 5) == sign_test(5, 1)
+    assert sign_test(3, 3) == 1.0 and sign_test(0, 0) == 1.0
+    assert sign_test(10, 0) == pytest.approx(2 / 1024)
+    with pytest.raises(ValueError):
+        sign_test(-1, 2)
+
+
+def test_paired_comparison_pools_common_seeds_episode_by_episode(tmp_path):
+    from hmrl.reporting import paired_comparison, paired_table
+
+    s, c = "success", "collision"
+    fake_eval(tmp_path / "a_seed0/eval_trap", [s, s, c, s])
+    fake_eval(tmp_path / "b_seed0/eval_trap", [s, c, c, c])  # a only: episodes 1, 3
+    fake_eval(tmp_path / "a_seed1/eval_trap", [c, s, s, c])
+    fake_eval(tmp_path / "b_seed1/eval_trap", [s, s, c, c])  # a only: 2, b only: 0
+    fake_eval(tmp_path / "a_seed2/eval_trap", [s, s, s, s])  # no b: left out
+    pair = paired_comparison(load_evaluations(tmp_path), "a", "b", "trap")
+    assert pair.seeds == [0, 1] and pair.episodes == 8
+    assert (pair.a_only, pair.b_only) == (3, 1)
+    assert pair.differences == [0.5, 0.0]
+    assert pair.p_value == pytest.approx(2 * 5 / 16)
+    assert "| a vs b | trap | 2 | 8 | +50.0 / +0.0 | 3 | 1 | 0.625 |" in paired_table([pair])
+    with pytest.raises(ValueError, match="no seed with both"):
+        paired_comparison(load_evaluations(tmp_path), "a", "missing", "trap")
+    out = subprocess.run([sys.executable, str(ROOT / "scripts/report.py"), "--results",
+                          str(tmp_path), "--paired", "a:b"], capture_output=True, text=True)
+    assert out.returncode == 0 and "| a vs b | trap | 2 | 8 |" in out.stdout
+    bad = subprocess.run([sys.executable, str(ROOT / "scripts/report.py"), "--results",
+                          str(tmp_path), "--paired", "a-b"], capture_output=True, text=True)
+    assert bad.returncode != 0 and "LABEL_A:LABEL_B" in bad.stderr
