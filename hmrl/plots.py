@@ -5,7 +5,11 @@
 - :func:`episode_returns` — Figs. 9 and 11: EMA-smoothed evaluation episode returns per model;
 - :func:`epoch_metrics` — Figs. 10 and 13: box plot of per-epoch success rates and per-epoch
   successes, collisions and local-optimum counts (EMA-smoothed);
-- :func:`trajectory` — Fig. 12: one episode with start, goal, obstacles and the LTPs driven to.
+- :func:`trajectory` — Fig. 12: one episode with start, goal, obstacles and the LTPs driven to;
+- :func:`seed_success` — success per training seed, mean and 95 % interval, per arena.
+
+A label may map to one folder or to a list of folders (the seeds of one variant): curves are
+then the mean over seeds with the min-max band, and box plots pool the seeds' epochs.
 """
 
 from __future__ import annotations
@@ -20,7 +24,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from hmrl.reporting import ema, read_csv  # noqa: E402
 
-__all__ = ["epoch_metrics", "episode_returns", "training_curves", "trajectory"]
+__all__ = ["epoch_metrics", "episode_returns", "seed_success", "training_curves", "trajectory"]
+
+Folders = str | Path | list[str | Path]
 
 
 def _save(fig, out: str | Path) -> tuple[Path, Path]:
@@ -39,55 +45,112 @@ def _finite(xs, ys):
     return [p[0] for p in pairs], [p[1] for p in pairs]
 
 
-def training_curves(runs: dict[str, str | Path], out: str | Path) -> tuple[Path, Path]:
-    """Fig. 8 from ``metrics.csv`` files: ``runs`` maps a label to a run folder or CSV."""
+def _folders(value: Folders) -> list[Path]:
+    folders = [Path(v) for v in value] if isinstance(value, list) else [Path(value)]
+    if not folders:
+        raise ValueError("a label needs at least one folder")
+    return folders
+
+
+def _seed_curves(ax, label: str, curves: list[tuple[list, list]]) -> None:
+    """One line per label: the curve itself, or the mean over seeds on the x values all seeds
+    share, with the min-max band."""
+    if len(curves) == 1:
+        ax.plot(*curves[0], label=label)
+        return
+    common = sorted(set.intersection(*(set(x) for x, _ in curves)))
+    if not common:
+        raise ValueError(f"{label}: the seeds share no x value to average on")
+    ys = [[dict(zip(x, y, strict=True))[c] for c in common] for x, y in curves]
+    columns = list(zip(*ys, strict=True))
+    mean = [sum(col) / len(col) for col in columns]
+    (line,) = ax.plot(common, mean, label=f"{label} ({len(curves)} seeds)")
+    ax.fill_between(common, [min(c) for c in columns], [max(c) for c in columns],
+                    color=line.get_color(), alpha=0.2, linewidth=0)
+
+
+def training_curves(runs: dict[str, Folders], out: str | Path) -> tuple[Path, Path]:
+    """Fig. 8 from ``metrics.csv`` files: ``runs`` maps a label to a run folder or CSV (or a
+    list of them, one per seed)."""
     fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
-    for label, path in runs.items():
-        path = Path(path)
-        rows = read_csv(path / "metrics.csv" if path.is_dir() else path)
-        frames = [r["frames"] for r in rows]
+    for label, paths in runs.items():
+        logs = [read_csv(p / "metrics.csv" if p.is_dir() else p) for p in _folders(paths)]
         for ax, key, title in zip(axes, ("episode_return", "q_max", "q_mean"),
                                   ("training episode return", "max Q", "mean Q"), strict=True):
-            x, y = _finite(frames, [r[key] for r in rows])
-            ax.plot(x, y, label=label)
+            _seed_curves(ax, label, [_finite([r["frames"] for r in rows], [r[key] for r in rows])
+                                     for rows in logs])
             ax.set_title(title)
             ax.set_xlabel("env frames")
     axes[0].legend()
     return _save(fig, out)
 
 
-def episode_returns(evals: dict[str, str | Path], out: str | Path, alpha: float = 0.05
+def episode_returns(evals: dict[str, Folders], out: str | Path, alpha: float = 0.05
                     ) -> tuple[Path, Path]:
-    """Figs. 9/11 from ``episodes.csv`` of ``hmrl-eval`` folders (label -> folder)."""
+    """Figs. 9/11 from ``episodes.csv`` of ``hmrl-eval`` folders (label -> folder(s))."""
     fig, ax = plt.subplots(figsize=(7, 4))
-    for label, folder in evals.items():
-        rows = read_csv(Path(folder) / "episodes.csv")
-        ax.plot([r["episode"] for r in rows], ema([r["return"] for r in rows], alpha),
-                label=label)
+    for label, folders in evals.items():
+        curves = []
+        for folder in _folders(folders):
+            rows = read_csv(folder / "episodes.csv")
+            curves.append(([r["episode"] for r in rows], ema([r["return"] for r in rows], alpha)))
+        _seed_curves(ax, label, curves)
     ax.set_xlabel("evaluation episode")
     ax.set_ylabel(f"return (EMA, alpha {alpha})")
     ax.legend()
     return _save(fig, out)
 
 
-def epoch_metrics(evals: dict[str, str | Path], out: str | Path, alpha: float = 0.3
+def epoch_metrics(evals: dict[str, Folders], out: str | Path, alpha: float = 0.3
                   ) -> tuple[Path, Path]:
-    """Figs. 10/13 from ``epochs.csv``: (a) box plot of per-epoch success rate, (b-d) per-epoch
-    successes, collisions and local-optimum episodes (EMA)."""
-    data = {label: read_csv(Path(folder) / "epochs.csv") for label, folder in evals.items()}
+    """Figs. 10/13 from ``epochs.csv``: (a) box plot of per-epoch success rate (the epochs of
+    all seeds of a label pooled), (b-d) per-epoch successes, collisions and local-optimum
+    episodes (EMA; mean over seeds)."""
+    data = {label: [read_csv(f / "epochs.csv") for f in _folders(folders)]
+            for label, folders in evals.items()}
     fig, axes = plt.subplots(1, 4, figsize=(16, 3.8))
-    axes[0].boxplot([[r["success_rate"] for r in rows] for rows in data.values()])
+    axes[0].boxplot([[r["success_rate"] for rows in runs for r in rows]
+                     for runs in data.values()])
     axes[0].set_xticks(range(1, len(data) + 1), list(data), rotation=30, ha="right")
     axes[0].set_title("(a) success rate per epoch")
     for ax, key, title in zip(axes[1:], ("successes", "collisions", "local_optima"),
                               ("(b) successes", "(c) collisions", "(d) local optima"),
                               strict=True):
-        for label, rows in data.items():
-            ax.plot([r["epoch"] for r in rows], ema([r[key] for r in rows], alpha),
-                    label=label)
+        for label, runs in data.items():
+            _seed_curves(ax, label, [([r["epoch"] for r in rows], ema([r[key] for r in rows],
+                                                                         alpha))
+                                     for rows in runs])
         ax.set_title(f"{title} per epoch (EMA)")
         ax.set_xlabel("epoch")
     axes[1].legend()
+    return _save(fig, out)
+
+
+def seed_success(results: str | Path, labels: list[str], out: str | Path,
+                 arenas: list[str] | None = None) -> tuple[Path, Path]:
+    """Success rate of every training seed (dots) with the mean and its 95 % interval (bar),
+    one panel per arena, from the ``<label>_seed<k>/eval_<arena>/`` folders of ``results``."""
+    from hmrl.reporting import aggregate, load_evaluations
+
+    records = [r for r in load_evaluations(results) if r.label in labels]
+    arenas = arenas or sorted({r.arena for r in records})
+    if not records:
+        raise ValueError(f"no evaluations of {labels} under {results}")
+    fig, axes = plt.subplots(1, len(arenas), figsize=(5 * len(arenas), 3.8), squeeze=False)
+    rows = {(row.label, row.arena): row for row in aggregate(records)}
+    for ax, arena in zip(axes[0], arenas, strict=True):
+        for i, label in enumerate(labels):
+            rates = [100 * r.summary["success_rate"] for r in records
+                     if r.label == label and r.arena == arena]
+            if not rates:
+                continue
+            mean, low, high = (100 * v for v in rows[label, arena].success)
+            ax.errorbar(i, mean, yerr=[[mean - low], [high - mean]], fmt="_", markersize=18,
+                        capsize=6, color="black")
+            ax.scatter([i] * len(rates), rates, zorder=3)
+        ax.set_xticks(range(len(labels)), labels, rotation=30, ha="right")
+        ax.set_title(arena)
+        ax.set_ylabel("success % (dots: seeds; bar: mean, 95 % CI)")
     return _save(fig, out)
 
 

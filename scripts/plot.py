@@ -5,8 +5,12 @@
     python scripts/plot.py epochs LABEL=EVAL_DIR ... --out FIG       # Figs. 10 / 13
     python scripts/plot.py trajectory --checkpoint ACTOR --out FIG \\
         [--scenario 0] [overrides: env=trap_field experiment=ltp_drl ...]   # Fig. 12
+    python scripts/plot.py seeds --results docs/results --label A B ... --out FIG [--arena ...]
 
-RUN_DIR holds a training ``metrics.csv``; EVAL_DIR is an ``hmrl-eval`` output folder. The
+RUN_DIR holds a training ``metrics.csv``; EVAL_DIR is an ``hmrl-eval`` output folder. Several
+folders per label (the seeds of a variant): ``LABEL=DIR1,DIR2`` or a quoted glob
+``'LABEL=docs/results/hmcdm_300k_seed*/eval_trap_field'``; curves become the mean with the
+min-max band over seeds. The
 trajectory runs one evaluation scenario (index ``--scenario``, the same scenarios as
 ``hmrl-eval``) with the checkpoint and the composed config, and marks the LTPs driven to.
 """
@@ -14,16 +18,24 @@ trajectory runs one evaluation scenario (index ``--scenario``, the same scenario
 from __future__ import annotations
 
 import argparse
+import glob
 import sys
+from pathlib import Path
 
 
-def _pairs(items: list[str]) -> dict[str, str]:
+def _pairs(items: list[str]) -> dict[str, list[Path]]:
     out = {}
     for item in items:
-        label, sep, path = item.partition("=")
+        label, sep, paths = item.partition("=")
         if not sep:
             raise SystemExit(f"plot: expected LABEL=PATH, got {item!r}")
-        out[label] = path
+        folders = []
+        for pattern in paths.split(","):
+            matches = sorted(glob.glob(pattern)) if glob.has_magic(pattern) else [pattern]
+            if not matches or not all(Path(m).exists() for m in matches):
+                raise SystemExit(f"plot: {label}: no such folder {pattern!r}")
+            folders += [Path(m) for m in matches]
+        out[label] = folders
     return out
 
 
@@ -55,6 +67,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--scenario", type=int, default=0)
     p.add_argument("--out", required=True)
     p.add_argument("overrides", nargs="*", help="Hydra overrides, e.g. env=trap_field")
+    p = sub.add_parser("seeds")
+    p.add_argument("--results", default="docs/results")
+    p.add_argument("--label", nargs="+", required=True)
+    p.add_argument("--arena", nargs="*", default=None)
+    p.add_argument("--out", required=True)
     args, extra = parser.parse_known_args(argv)
     if args.figure == "trajectory":
         args.overrides = [*args.overrides, *extra]
@@ -65,6 +82,9 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     from hmrl import plots
 
+    if args.figure == "seeds":
+        print(*plots.seed_success(args.results, args.label, args.out, args.arena))
+        return 0
     fn = {"training": plots.training_curves, "returns": plots.episode_returns,
           "epochs": plots.epoch_metrics}[args.figure]
     print(*fn(_pairs(args.runs), args.out))

@@ -143,3 +143,33 @@ def test_paired_comparison_pools_common_seeds_episode_by_episode(tmp_path):
     bad = subprocess.run([sys.executable, str(ROOT / "scripts/report.py"), "--results",
                           str(tmp_path), "--paired", "a-b"], capture_output=True, text=True)
     assert bad.returncode != 0 and "LABEL_A:LABEL_B" in bad.stderr
+
+
+def test_seed_curves_average_on_shared_frames_and_seed_plot_shows_each_seed(tmp_path):
+    import matplotlib.pyplot as plt
+
+    from hmrl.plots import _seed_curves, seed_success
+
+    fig, ax = plt.subplots()
+    _seed_curves(ax, "v", [([0, 1, 2], [0.0, 2.0, 4.0]), ([1, 2, 3], [4.0, 6.0, 9.0])])
+    (line,) = ax.lines
+    assert list(line.get_xdata()) == [1, 2] and list(line.get_ydata()) == [3.0, 5.0]
+    assert line.get_label() == "v (2 seeds)"
+    (band,) = ax.collections  # min-max band over the seeds
+    ys = band.get_paths()[0].vertices[:, 1]
+    assert min(ys) == 2.0 and max(ys) == 6.0
+    plt.close(fig)
+    s, c = "success", "collision"
+    fake_eval(tmp_path / "a_seed0/eval_trap", [s, s, c, s])
+    fake_eval(tmp_path / "a_seed1/eval_trap", [s, c, c, c])
+    fake_eval(tmp_path / "b_seed0/eval_trap", [s, s, s, s])
+    png, svg = seed_success(tmp_path, ["a", "b"], tmp_path / "seeds")
+    assert png.stat().st_size > 5000 and b"<svg" in svg.read_bytes()[:500]
+    out = subprocess.run([sys.executable, str(ROOT / "scripts/plot.py"), "epochs",
+                          f"a={tmp_path}/a_seed*/eval_trap", "--out", str(tmp_path / "ep")],
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    missing = subprocess.run([sys.executable, str(ROOT / "scripts/plot.py"), "epochs",
+                              f"a={tmp_path}/nope*/eval_trap", "--out", str(tmp_path / "x")],
+                             capture_output=True, text=True)
+    assert missing.returncode != 0 and "no such folder" in missing.stderr
