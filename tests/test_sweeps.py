@@ -133,3 +133,35 @@ def test_hmrl_eval_writes_its_own_folders_in_the_report_layout(tmp_path):
     assert table.returncode == 0, table.stderr
     episodes = json.loads(summary.read_text())["episodes"]
     assert f"| {label} | trap_field | 1 | {episodes} |" in table.stdout
+
+
+def _subset_differences(committed, composed, path=""):
+    """Keys of ``committed`` whose value differs in ``composed`` (keys added later ignored)."""
+    if isinstance(committed, dict):
+        return [d for k, v in committed.items()
+                for d in _subset_differences(v, composed.get(k), f"{path}.{k}")]
+    return [] if committed == composed else [f"{path}: {committed!r} != {composed!r}"]
+
+
+@pytest.mark.parametrize("run", ["basic_drl_300k_seed0", "basic_drl_300k_seed1",
+                                 "hmcdm_300k_seed0", "hmcdm_300k_seed1",
+                                 "model_100ep_seed0", "model_500ep_seed0"])
+def test_committed_runs_are_what_their_experiment_config_trains(run):
+    """docs/results.md says `hmrl-train -m experiment=<label> seed=k` reproduces these runs:
+    the composed config must match the one each committed run recorded (except the name the
+    run was given, the progress bar, torch's thread count (speed only: model_100ep seed 0 ran
+    with 2), and fields added to the config later)."""
+    from hmrl.cli import run_config
+    from hmrl.config import to_dict
+
+    label, seed = run.rsplit("_seed", 1)
+    committed = json.loads((ROOT / "docs/results" / run / "config.json").read_text())
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        composed = to_dict(run_config(compose("config", overrides=[f"experiment={label}",
+                                                                     f"seed={seed}"])))
+    for key in ("name", "logger"):
+        committed.pop(key)
+    committed["train"].pop("torch_threads")
+    if committed["ltp"] == "none":  # recorded before the LTP config existed: LTPs off
+        committed["ltp"] = {"enabled": False}
+    assert _subset_differences(committed, composed) == []

@@ -5,6 +5,5 @@
 hydra:
   sweeper:
     params:
-      experiment: basic_drl_1h,hmcdm_1h
-      train: budget_300k
+      experiment: basic_drl_300k,hmcdm_300k
       model.critic_mode: trainable,reference_frozen

@@ -4,6 +4,5 @@
 hydra:
   sweeper:
     params:
-      experiment: hmcdm_1h
-      train: budget_300k
+      experiment: hmcdm_300k
       human: expert,novice,distracted

@@ -1,9 +1,8 @@
 # @package _global_
-# H-MCDM's fusion weight w_m (paper: 0.5), everything else as hmcdm_1h at the 300k budget.
+# H-MCDM's fusion weight w_m (paper: 0.5), everything else as hmcdm_300k.
 #   hmrl-train -m +ablation=w_m seed=0,1,2
 hydra:
   sweeper:
     params:
-      experiment: hmcdm_1h
-      train: budget_300k
+      experiment: hmcdm_300k
       fusion.w_m: 0.25,0.5,0.75

@@ -1,7 +1,7 @@
 # @package _global_
 # H-MCDM trained for only 500 episodes (paper's Model-500ep); see model_100ep.
 defaults:
-  - hmcdm_1h
+  - hmcdm_300k
 name: model_500ep
 train:
   max_episodes: 500
