@@ -30,6 +30,7 @@ __all__ = [
     "paired_table",
     "read_csv",
     "sign_test",
+    "training_table",
     "wilson_interval",
     "write_between_markers",
 ]
@@ -270,6 +271,40 @@ def paired_table(pairs: list[Paired]) -> str:
         diffs = " / ".join(f"{100 * d:+.1f}" for d in p.differences)
         lines.append(f"| {p.a} vs {p.b} | {p.arena} | {len(p.seeds)} | {p.episodes} | {diffs} | "
                      f"{p.a_only} | {p.b_only} | {p.p_value:.3g} |")
+    return "\n".join(lines) + "\n"
+
+
+def _mean_of(rows: list[dict], key: str) -> float | None:
+    values = [r[key] for r in rows
+              if isinstance(r.get(key), (int, float)) and math.isfinite(r[key])]
+    return statistics.fmean(values) if values else None
+
+
+def training_table(results: str | Path, labels: list[str] | None = None) -> str:
+    """Markdown table of the training runs under ``results`` (``<label>_seed<k>/`` with
+    ``train_summary.json`` or ``summary.json`` from ``hmrl-train``, and ``metrics.csv``):
+    frames, updates, episodes, wall time, the training success of the last logged window and
+    the mean takeover rate (share of robot-steps with the human fusing in)."""
+    lines = ["| run | seed | frames | updates | episodes | wall (min) | training success, "
+             "last window | takeover % (mean of windows) |", "|---|---|---|---|---|---|---|---|"]
+    runs = []
+    for folder in sorted(Path(results).iterdir()):
+        summary = next((folder / n for n in ("train_summary.json", "summary.json")
+                        if (folder / n).exists() and (folder / "metrics.csv").exists()), None)
+        match = _SEED.match(folder.name)
+        if summary is None or not match or (labels and match["label"] not in labels):
+            continue
+        data = json.loads(summary.read_text())
+        if "frames" not in data:  # an evaluation summary, not a training one
+            continue
+        runs.append((labels.index(match["label"]) if labels else 0, match["label"],
+                     int(match["seed"]), data, read_csv(folder / "metrics.csv")))
+    for _, label, seed, data, rows in sorted(runs, key=lambda r: r[:3]):
+        take = _mean_of(rows, "takeover_rate")
+        lines.append(f"| {label} | {seed} | {data['frames']:,} | {data['updates']:,} | "
+                     f"{data['episodes']:,} | {data['wall_s'] / 60:.1f} | "
+                     f"{rows[-1]['success_rate']:.2f} | "
+                     f"{'' if take is None or take == 0 else f'{100 * take:.0f}'} |")
     return "\n".join(lines) + "\n"
 
 

@@ -7,7 +7,8 @@ collisions, local-optimum episodes, takeover rate, the LTP human share and the p
 With ``--write`` the table replaces the block between ``<!-- report:start -->`` and
 ``<!-- report:end -->`` in that file (``--block NAME`` for ``<!-- NAME:start -->``).
 ``--paired A:B ...`` adds, per arena, a paired comparison of labels A and B on the same
-evaluation episodes (pooled over their common seeds, exact sign test).
+evaluation episodes (pooled over their common seeds, exact sign test). ``--training`` prints
+the training runs' table instead (frames, updates, episodes, wall time, takeover).
 
 Run: ``python scripts/report.py [--results docs/results] [--arena standard trap_field]
 [--write docs/results.md]``.
@@ -26,6 +27,7 @@ def main(argv: list[str] | None = None) -> int:
         markdown_table,
         paired_comparison,
         paired_table,
+        training_table,
         write_between_markers,
     )
 
@@ -40,7 +42,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--write", default=None, help="markdown file to update")
     parser.add_argument("--block", default="report",
                         help="marker name: <!-- BLOCK:start --> ... <!-- BLOCK:end -->")
+    parser.add_argument("--training", action="store_true",
+                        help="the table of training runs (metrics.csv, summary) instead")
     args = parser.parse_args(argv)
+    if args.training:
+        table = training_table(args.results, args.label)
+        print(table)
+        if args.write:
+            write_between_markers(args.write, table, args.block)
+        return 0
     records = load_evaluations(args.results)
     if not records:
         print(f"report: no evaluations under {args.results}", file=sys.stderr)

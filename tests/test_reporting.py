@@ -173,3 +173,22 @@ def test_seed_curves_average_on_shared_frames_and_seed_plot_shows_each_seed(tmp_
                               f"a={tmp_path}/nope*/eval_trap", "--out", str(tmp_path / "x")],
                              capture_output=True, text=True)
     assert missing.returncode != 0 and "no such folder" in missing.stderr
+
+
+def test_training_table_reads_summaries_and_logs(tmp_path):
+    from hmrl.reporting import training_table
+
+    for seed, take in ((0, 0.4), (1, 0.0)):
+        run = tmp_path / f"hm_seed{seed}"
+        run.mkdir()
+        (run / "train_summary.json").write_text(json.dumps(
+            {"frames": 3000, "updates": 700, "episodes": 12 + seed, "wall_s": 90.0}))
+        with open(run / "metrics.csv", "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["frames", "success_rate", "takeover_rate"])
+            w.writerows([[1000, 0.1, take], [2000, 0.5, take / 2], [3000, 0.75, "nan"]])
+    fake_eval(tmp_path / "hm_seed0" / "eval_x", ["success", "collision"])  # ignored
+    table = training_table(tmp_path, ["hm"])
+    assert "| hm | 0 | 3,000 | 700 | 12 | 1.5 | 0.75 | 30 |" in table  # mean(0.4, 0.2)
+    assert "| hm | 1 | 3,000 | 700 | 13 | 1.5 | 0.75 |  |" in table  # no human: blank
+    assert training_table(tmp_path, ["other"]).count("\n") == 2  # header only

@@ -143,9 +143,9 @@ def _subset_differences(committed, composed, path=""):
     return [] if committed == composed else [f"{path}: {committed!r} != {composed!r}"]
 
 
-@pytest.mark.parametrize("run", ["basic_drl_300k_seed0", "basic_drl_300k_seed1",
-                                 "hmcdm_300k_seed0", "hmcdm_300k_seed1",
-                                 "model_100ep_seed0", "model_500ep_seed0"])
+@pytest.mark.parametrize("run", ["basic_drl_300k_seed0", "basic_drl_300k_seed1", "basic_drl_300k_seed2",
+                                 "hmcdm_300k_seed0", "hmcdm_300k_seed1", "hmcdm_300k_seed2",
+                                 "model_100ep_seed0", "model_100ep_seed2", "model_500ep_seed0"])
 def test_committed_runs_are_what_their_experiment_config_trains(run):
     """docs/results.md says `hmrl-train -m experiment=<label> seed=k` reproduces these runs:
     the composed config must match the one each committed run recorded (except the name the
