@@ -143,9 +143,12 @@ def _subset_differences(committed, composed, path=""):
     return [] if committed == composed else [f"{path}: {committed!r} != {composed!r}"]
 
 
-@pytest.mark.parametrize("run", ["basic_drl_300k_seed0", "basic_drl_300k_seed1", "basic_drl_300k_seed2",
-                                 "hmcdm_300k_seed0", "hmcdm_300k_seed1", "hmcdm_300k_seed2",
-                                 "model_100ep_seed0", "model_100ep_seed2", "model_500ep_seed0"])
+COMMITTED_RUNS = sorted(p.parent.name for p in (ROOT / "docs/results").glob("*_seed*/config.json")
+                        if p.parent.name.rsplit("_seed", 1)[0] in
+                        ("basic_drl_300k", "hmcdm_300k", "model_100ep", "model_500ep"))
+
+
+@pytest.mark.parametrize("run", COMMITTED_RUNS)
 def test_committed_runs_are_what_their_experiment_config_trains(run):
     """docs/results.md says `hmrl-train -m experiment=<label> seed=k` reproduces these runs:
     the composed config must match the one each committed run recorded (except the name the
