@@ -21,12 +21,14 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 
 from hmrl.reporting import ema, read_csv  # noqa: E402
 
 __all__ = ["epoch_metrics", "episode_returns", "seed_success", "training_curves", "trajectory"]
 
 Folders = str | Path | list[str | Path]
+_THOUSANDS = matplotlib.ticker.FuncFormatter(lambda x, _: f"{x / 1000:g}k" if x else "0")
 
 
 def _save(fig, out: str | Path) -> tuple[Path, Path]:
@@ -81,6 +83,7 @@ def training_curves(runs: dict[str, Folders], out: str | Path) -> tuple[Path, Pa
                                      for rows in logs])
             ax.set_title(title)
             ax.set_xlabel("env frames")
+            ax.xaxis.set_major_formatter(_THOUSANDS)
     axes[0].legend()
     return _save(fig, out)
 
