@@ -263,14 +263,19 @@ def paired_comparison(records: list[EvalRecord], a: str, b: str, arena: str) -> 
 
 
 def paired_table(pairs: list[Paired]) -> str:
-    """Markdown table of paired comparisons (success differences in percentage points)."""
+    """Markdown table of paired comparisons (success differences in percentage points). The
+    interval over seeds is the test of the training recipe (seeds vary); the sign test pools the
+    episodes of the given policies and ignores that variation."""
     lines = ["| a vs b | arena | seeds | paired episodes | a - b per seed (points) | "
-             "only a solved | only b solved | sign test p |",
-             "|---|---|---|---|---|---|---|---|"]
+             "mean a - b [95 % CI over seeds] | only a solved | only b solved | "
+             "sign test p (episodes pooled) |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for p in pairs:
         diffs = " / ".join(f"{100 * d:+.1f}" for d in p.differences)
+        mean, low, high = (100 * v for v in mean_ci(p.differences))
+        ci = f"{mean:+.1f} [{low:+.1f}, {high:+.1f}]" if len(p.seeds) > 1 else f"{mean:+.1f}"
         lines.append(f"| {p.a} vs {p.b} | {p.arena} | {len(p.seeds)} | {p.episodes} | {diffs} | "
-                     f"{p.a_only} | {p.b_only} | {p.p_value:.3g} |")
+                     f"{ci} | {p.a_only} | {p.b_only} | {p.p_value:.3g} |")
     return "\n".join(lines) + "\n"
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+import statistics
 import subprocess
 import sys
 from pathlib import Path
@@ -134,7 +135,9 @@ def test_paired_comparison_pools_common_seeds_episode_by_episode(tmp_path):
     assert (pair.a_only, pair.b_only) == (3, 1)
     assert pair.differences == [0.5, 0.0]
     assert pair.p_value == pytest.approx(2 * 5 / 16)
-    assert "| a vs b | trap | 2 | 8 | +50.0 / +0.0 | 3 | 1 | 0.625 |" in paired_table([pair])
+    half = 100 * 12.706 * statistics.stdev([0.5, 0.0]) / math.sqrt(2)
+    row = f"| a vs b | trap | 2 | 8 | +50.0 / +0.0 | +25.0 [{25 - half:+.1f}, {25 + half:+.1f}] |"
+    assert row + " 3 | 1 | 0.625 |" in paired_table([pair])
     with pytest.raises(ValueError, match="no seed with both"):
         paired_comparison(load_evaluations(tmp_path), "a", "missing", "trap")
     out = subprocess.run([sys.executable, str(ROOT / "scripts/report.py"), "--results",
