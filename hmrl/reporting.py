@@ -140,7 +140,18 @@ class Row:
     ci: str  # "seeds" (Student t over seeds) or "episodes" (Wilson, one seed)
     collision: float
     local_optimum: float  # share of episodes flagged stuck at least once
+    trapped_failed: float | None = None  # share flagged stuck that did not reach the goal
     extra: dict = field(default_factory=dict)
+
+
+def _trapped_failed(record: EvalRecord) -> float | None:
+    """Share of episodes flagged by the local-optimum rule that then failed (collision or
+    timeout): the robot was trapped and did not get out. None without ``episodes.csv``."""
+    path = record.path / "episodes.csv"
+    if not path.exists():
+        return None
+    rows = read_csv(path)
+    return sum(bool(r["stuck"]) and r["outcome"] != "success" for r in rows) / len(rows)
 
 
 def aggregate(records: list[EvalRecord]) -> list[Row]:
@@ -164,11 +175,13 @@ def aggregate(records: list[EvalRecord]) -> list[Row]:
         for key in ("takeover_rate", "ltp_share", "ltp_human_share", "ltp_presses"):
             if all(key in r.summary for r in rs):
                 extra[key] = statistics.fmean(r.summary[key] for r in rs)
+        trapped = [_trapped_failed(r) for r in rs]
         rows.append(Row(
             label, arena, len(rs), episodes, success, ci,
             statistics.fmean(r.summary["collision_rate"] for r in rs),
             statistics.fmean(r.summary.get("local_optimum_episodes", 0) / r.summary["episodes"]
                              for r in rs),
+            None if None in trapped else statistics.fmean(trapped),
             extra))
     return rows
 
@@ -184,8 +197,9 @@ def paper_reference(label: str) -> float | None:
 def markdown_table(rows: list[Row], arenas: list[str] | None = None) -> str:
     """The comparison table (percentages; 95 % intervals)."""
     lines = ["| model | arena | seeds | episodes | success % [95 % CI] | collisions % | "
-             "local-optimum episodes % | takeover % | LTP: human in force % | paper success % |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "local-optimum episodes % | trapped and failed % | takeover % | "
+             "LTP: human in force % | paper success % |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for row in rows:
         if arenas and row.arena not in arenas:
             continue
@@ -196,7 +210,9 @@ def markdown_table(rows: list[Row], arenas: list[str] | None = None) -> str:
         lines.append(
             f"| {row.label} | {row.arena} | {row.seeds} | {row.episodes} | "
             f"{mean:.1f} [{low:.1f}, {high:.1f}] ({row.ci}) | {100 * row.collision:.1f} | "
-            f"{100 * row.local_optimum:.1f} | {'' if take is None else f'{100 * take:.1f}'} | "
+            f"{100 * row.local_optimum:.1f} | "
+            f"{'' if row.trapped_failed is None else f'{100 * row.trapped_failed:.1f}'} | "
+            f"{'' if take is None else f'{100 * take:.1f}'} | "
             f"{'' if human is None else f'{100 * human:.1f}'} | "
             f"{'' if paper is None else f'{paper:.2f}'} |")
     return "\n".join(lines) + "\n"

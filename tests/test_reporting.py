@@ -80,7 +80,11 @@ def test_report_aggregates_seeds_and_writes_the_table(tmp_path):
     cells = [c.strip() for c in hmcdm.strip("|").split("|")]
     assert cells[2:4] == ["2", "8"]
     assert cells[4].startswith("87.5 [") and cells[4].endswith("(seeds)")
-    assert cells[5] == "12.5" and cells[7] == "25.0" and cells[9] == "83.50"
+    assert cells[5] == "12.5" and cells[7] == "0.0" and cells[8] == "25.0"
+    assert cells[10] == "83.50"
+    basic = [c.strip() for c in next(line for line in text.splitlines()
+                                     if line.startswith("| basic_drl |")).strip("|").split("|")]
+    assert basic[6] == "25.0" and basic[7] == "25.0"  # the timeout was flagged and failed
 
 
 def test_broken_summary_is_named(tmp_path):
