@@ -68,8 +68,16 @@ def main(argv: list[str] | None = None) -> int:
         a, sep, b = spec.partition(":")
         if not (sep and a and b):
             parser.error(f"--paired wants LABEL_A:LABEL_B, got {spec!r}")
-        arenas = args.arena or sorted({r.arena for r in records})
+        # without --arena: every arena where both labels have a common seed
+        arenas = args.arena or sorted(
+            {r.arena for r in records if r.label == a}
+            & {r.arena for r in records if r.label == b}
+            & {r.arena for r in records if r.label == a
+               and any(o.label == b and o.seed == r.seed and o.arena == r.arena
+                       for o in records)})
         try:
+            if not arenas:
+                raise ValueError(f"no arena where both {a!r} and {b!r} share a seed")
             pairs += [paired_comparison(records, a, b, arena) for arena in arenas]
         except ValueError as err:
             print(f"report: --paired {spec}: {err}", file=sys.stderr)
