@@ -4,7 +4,8 @@ evaluation scenarios, and optionally the LTP variants on top of the H-MCDM runs.
 For each ``<run>/actor.pt`` and each ``--env`` arena it writes ``<run>/eval_<arena>/`` (the
 ``hmrl-eval`` outputs); with ``--ltp``, runs whose folder name starts with ``hmcdm`` are also
 evaluated as ``ltp_drl_on_<run>/`` and ``hmdrl_on_<run>/``. Finished evaluations are skipped
-(rerun the command after an interruption; ``--force`` redoes them). A failing evaluation is
+(rerun the command after an interruption; ``--force`` redoes them); several copies of the
+command may run side by side (each evaluation is claimed by one). A failing evaluation is
 reported at the end and the others still run. Then ``python scripts/report.py --results DIR``.
 
 Run: ``python scripts/evaluate_runs.py DIR [--env standard trap_field] [--ltp]
@@ -14,6 +15,7 @@ Run: ``python scripts/evaluate_runs.py DIR [--env standard trap_field] [--ltp]
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import traceback
 from pathlib import Path
@@ -35,6 +37,43 @@ def jobs(root: Path, arenas: list[str], ltp: bool, seed: int = 0):
         for folder, extra in variants:
             for arena in arenas:
                 yield folder / f"eval_{arena}", [f"env={arena}", *extra, *base]
+
+
+CLAIM = ".evaluating"
+
+
+def claim(out: Path) -> bool:
+    """Take ``out`` for this process (a ``.evaluating`` file holding the pid, created
+    atomically), so that two ``evaluate_runs.py`` started side by side never do the same
+    evaluation. A claim whose process has died (an interrupted run) is taken over."""
+    out.mkdir(parents=True, exist_ok=True)
+    lock = out / CLAIM
+    for _ in range(2):
+        try:
+            fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+        except FileExistsError:
+            try:
+                pid = int(lock.read_text() or 0)
+            except (OSError, ValueError):
+                pid = 0
+            if pid and _alive(pid):
+                return False
+            lock.unlink(missing_ok=True)  # stale: its process is gone
+            continue
+        with os.fdopen(fd, "w") as f:
+            f.write(str(os.getpid()))
+        return True
+    return False
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -63,6 +102,9 @@ def main(argv: list[str] | None = None) -> int:
             if (out / "summary.json").exists() and not args.force:
                 print(f"skip (done): {out}")
                 continue
+            if not claim(out):
+                print(f"skip (another evaluate_runs.py is on it): {out}")
+                continue
             overrides = [*overrides, f"eval.epochs={args.epochs}",
                          f"eval.episodes_per_epoch={args.episodes}",
                          "logger.progress_bar=false", f"eval.out_dir={out}", *args.overrides]
@@ -72,6 +114,8 @@ def main(argv: list[str] | None = None) -> int:
             except Exception as err:  # keep going; say which one failed and why
                 failed.append((out, f"{type(err).__name__}: {err}"))
                 traceback.print_exc()
+            finally:
+                (out / CLAIM).unlink(missing_ok=True)
     for out, why in failed:
         print(f"FAILED {out}: {why}", file=sys.stderr)
     return 1 if failed else 0

@@ -168,3 +168,20 @@ def test_committed_runs_are_what_their_experiment_config_trains(run):
     if committed["ltp"] == "none":  # recorded before the LTP config existed: LTPs off
         committed["ltp"] = {"enabled": False}
     assert _subset_differences(committed, composed) == []
+
+
+def test_evaluate_runs_claims_each_evaluation_for_one_process(tmp_path):
+    import importlib.util
+    import os
+
+    spec = importlib.util.spec_from_file_location("evaluate_runs",
+                                                  ROOT / "scripts/evaluate_runs.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    out = tmp_path / "run_seed0" / "eval_standard"
+    assert mod.claim(out) and (out / mod.CLAIM).read_text() == str(os.getpid())
+    assert not mod.claim(out)  # held by a live process (this one)
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                          capture_output=True, text=True, check=True).stdout.strip()
+    (out / mod.CLAIM).write_text(dead)  # an interrupted evaluation: its process is gone
+    assert mod.claim(out) and (out / mod.CLAIM).read_text() == str(os.getpid())
