@@ -1,0 +1,7 @@
+- experiment=ltp_drl
+- env=trap_field
+- ltp=paper
+- ltp.obstacle_penalty=1.0
+- +ablation=ltp_po_sign
+- eval.checkpoint=docs/results/hmcdm_300k_seed1/actor.pt
+- logger.progress_bar=False
