@@ -12,7 +12,7 @@ hydra:
     subdir: ${name}${hmrl_suffix:${hydra.job.override_dirname}}_seed${seed}/eval_${hydra:runtime.choices.env}
   job:
     config:
-      override_dirname:
+      override_dirname:   # config.yaml's list plus env and the protocol size (keep in step)
         exclude_keys: [seed, experiment, env, logger.progress_bar, hydra.sweep.dir,
                        eval.out_dir, eval.checkpoint, hydra/launcher, hydra.launcher.n_jobs,
                        train.torch_threads, ablation, eval.epochs, eval.episodes_per_epoch,
