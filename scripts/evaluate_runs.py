@@ -29,7 +29,7 @@ def jobs(root: Path, arenas: list[str], ltp: bool, seed: int = 0):
     """
     for actor in sorted(root.glob("*/actor.pt")):
         run = actor.parent
-        base = [f"eval.checkpoint={actor}", f"seed={seed}"]
+        base = [f"eval.checkpoint={quoted(actor)}", f"seed={seed}"]
         variants = [(run, [])]
         if ltp and run.name.startswith("hmcdm"):
             variants += [(root / f"ltp_drl_on_{run.name}", ["experiment=ltp_drl"]),
@@ -37,6 +37,12 @@ def jobs(root: Path, arenas: list[str], ltp: bool, seed: int = 0):
         for folder, extra in variants:
             for arena in arenas:
                 yield folder / f"eval_{arena}", [f"env={arena}", *extra, *base]
+
+
+def quoted(path: Path) -> str:
+    """A path as a Hydra override value: quoted, since sweep folder names hold ``=`` and
+    ``,`` (``hmcdm_300k_fusion.w_m=0.25_seed0``) that the override grammar would parse."""
+    return "'" + str(path).replace("'", "\\'") + "'"
 
 
 CLAIM = ".evaluating"
@@ -107,7 +113,8 @@ def main(argv: list[str] | None = None) -> int:
                 continue
             overrides = [*overrides, f"eval.epochs={args.epochs}",
                          f"eval.episodes_per_epoch={args.episodes}",
-                         "logger.progress_bar=false", f"eval.out_dir={out}", *args.overrides]
+                         "logger.progress_bar=false", f"eval.out_dir={quoted(out)}",
+                         *args.overrides]
             print(f"evaluate: {out}  [{' '.join(overrides)}]", flush=True)
             try:
                 _evaluate(run_config(compose("config", overrides=overrides)), out)

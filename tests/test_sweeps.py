@@ -62,7 +62,8 @@ def test_evaluate_runs_covers_every_checkpoint_and_resumes(tmp_path):
     from hmrl.training import train
     from tests.test_training import compose_run
 
-    for name in ("hmcdm_x_seed0", "basic_drl_x_seed1"):
+    # sweep folder names hold "=" and "," (the override grammar's): they must still evaluate
+    for name in ("hmcdm_x,fusion.w_m=0.25_seed0", "basic_drl_x_seed1"):
         train(compose_run(*TINY), tmp_path / name)
     script = str(ROOT / "scripts/evaluate_runs.py")
     args = [sys.executable, script, str(tmp_path), "--ltp", "--epochs", "1", "--episodes", "2",
@@ -70,9 +71,9 @@ def test_evaluate_runs_covers_every_checkpoint_and_resumes(tmp_path):
     out = subprocess.run(args, capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert out.returncode == 0, out.stderr[-2000:]
     done = sorted(p.parent.parent.name for p in tmp_path.glob("*/eval_standard/summary.json"))
-    assert done == ["basic_drl_x_seed1", "hmcdm_x_seed0", "hmdrl_on_hmcdm_x_seed0",
-                    "ltp_drl_on_hmcdm_x_seed0"]
-    hmdrl = json.loads((tmp_path / "hmdrl_on_hmcdm_x_seed0/eval_standard/summary.json")
+    variant = "hmcdm_x,fusion.w_m=0.25_seed0"
+    assert done == ["basic_drl_x_seed1", variant, f"hmdrl_on_{variant}", f"ltp_drl_on_{variant}"]
+    hmdrl = json.loads((tmp_path / f"hmdrl_on_{variant}/eval_standard/summary.json")
                        .read_text())
     assert "ltp_human_share" in hmdrl and hmdrl["episodes"] == 2
     # every run meets the same env noise (seed 0), whatever its training seed
