@@ -144,13 +144,18 @@ class Row:
     extra: dict = field(default_factory=dict)
 
 
+def _episodes(record: EvalRecord) -> list[dict] | None:
+    """The per-episode rows of an evaluation (``episodes.csv``), None when it has none."""
+    path = record.path / "episodes.csv"
+    return read_csv(path) if path.exists() else None
+
+
 def _trapped_failed(record: EvalRecord) -> float | None:
     """Share of episodes flagged by the local-optimum rule that then failed (collision or
     timeout): the robot was trapped and did not get out. None without ``episodes.csv``."""
-    path = record.path / "episodes.csv"
-    if not path.exists():
+    rows = _episodes(record)
+    if rows is None:
         return None
-    rows = read_csv(path)
     return sum(bool(r["stuck"]) and r["outcome"] != "success" for r in rows) / len(rows)
 
 
@@ -251,10 +256,10 @@ class Paired:
 
 
 def _successes(record: EvalRecord) -> dict[int, bool]:
-    path = record.path / "episodes.csv"
-    if not path.exists():
+    rows = _episodes(record)
+    if rows is None:
         raise ValueError(f"{record.path}: no episodes.csv to pair episodes with")
-    return {int(r["episode"]): r["outcome"] == "success" for r in read_csv(path)}
+    return {int(r["episode"]): r["outcome"] == "success" for r in rows}
 
 
 def paired_comparison(records: list[EvalRecord], a: str, b: str, arena: str) -> Paired:

@@ -54,22 +54,24 @@ def claim(out: Path) -> bool:
     evaluation. A claim whose process has died (an interrupted run) is taken over."""
     out.mkdir(parents=True, exist_ok=True)
     lock = out / CLAIM
-    for _ in range(2):
-        try:
-            fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
-        except FileExistsError:
+    mine = out / f"{CLAIM}.{os.getpid()}"
+    mine.write_text(str(os.getpid()))  # written in full before it becomes the claim
+    try:
+        for _ in range(2):
             try:
-                pid = int(lock.read_text() or 0)
-            except (OSError, ValueError):
-                pid = 0
-            if pid and _alive(pid):
-                return False
-            lock.unlink(missing_ok=True)  # stale: its process is gone
-            continue
-        with os.fdopen(fd, "w") as f:
-            f.write(str(os.getpid()))
-        return True
-    return False
+                os.link(mine, lock)  # atomic: fails when a claim exists
+                return True
+            except FileExistsError:
+                try:
+                    pid = int(lock.read_text())
+                except (OSError, ValueError):
+                    pid = 0
+                if pid and _alive(pid):
+                    return False
+                lock.unlink(missing_ok=True)  # stale: its process is gone
+        return False
+    finally:
+        mine.unlink()
 
 
 def _alive(pid: int) -> bool:

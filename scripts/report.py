@@ -69,12 +69,9 @@ def main(argv: list[str] | None = None) -> int:
         if not (sep and a and b):
             parser.error(f"--paired wants LABEL_A:LABEL_B, got {spec!r}")
         # without --arena: every arena where both labels have a common seed
+        of_b = {(r.seed, r.arena) for r in records if r.label == b}
         arenas = args.arena or sorted(
-            {r.arena for r in records if r.label == a}
-            & {r.arena for r in records if r.label == b}
-            & {r.arena for r in records if r.label == a
-               and any(o.label == b and o.seed == r.seed and o.arena == r.arena
-                       for o in records)})
+            {r.arena for r in records if r.label == a and (r.seed, r.arena) in of_b})
         try:
             if not arenas:
                 raise ValueError(f"no arena where both {a!r} and {b!r} share a seed")
