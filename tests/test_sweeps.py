@@ -104,7 +104,8 @@ def test_every_ablation_composes_with_each_swept_value(ablation):
             fixed = [f"{k}={v[0]}" for k, v in swept.items() if k != key]
             for value in values:
                 run = run_config(compose(primary, overrides=[*fixed, f"{key}={value}"]))
-                assert run.name  # the experiment was applied
+                experiment = value if key == "experiment" else swept["experiment"][0]
+                assert run.name == experiment  # the ablation's experiment was applied
                 if key.count(".") == 1:  # a field: the value reached the run config
                     group, name = key.split(".")
                     got = getattr(getattr(run, group), name)
