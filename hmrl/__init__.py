@@ -1,6 +1,6 @@
 """hmrl: human-machine hybrid deep reinforcement learning for mobile-robot navigation."""
 
-from hmrl.envs.gym_env import register_envs
+from hmrl.registration import register_envs  # gymnasium only: a cheap import
 
 __version__ = "0.1.0"
 

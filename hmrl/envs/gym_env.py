@@ -18,10 +18,10 @@ from tensordict import TensorDict
 from hmrl.envs.config import EnvConfig
 from hmrl.envs.lidar_nav import LidarNavEnv
 from hmrl.envs.transforms import OBSERVATION_KEYS
+from hmrl.registration import ENV_ID, register_envs
 
 __all__ = ["ENV_ID", "LidarNavGymEnv", "register_envs"]
 
-ENV_ID = "hmrl/LidarNav-v0"
 _MAX_GOAL_DISTANCE = 1.0e3  # m; a finite bound for the observation space
 
 
@@ -78,9 +78,3 @@ class LidarNavGymEnv(gymnasium.Env):
         info["pose"] = td["pose"][0].numpy()
         info["goal_xy"] = td["goal_xy"][0].numpy()
         return info
-
-
-def register_envs() -> None:
-    """Register ``hmrl/LidarNav-v0`` with gymnasium (idempotent)."""
-    if ENV_ID not in gymnasium.registry:
-        gymnasium.register(id=ENV_ID, entry_point="hmrl.envs.gym_env:LidarNavGymEnv")
