@@ -6,26 +6,7 @@ import json
 import sys
 from pathlib import Path
 
-CONF_DIR = Path(__file__).resolve().parents[1] / "conf"
-
-
-def _conf_dir() -> str:
-    if not (CONF_DIR / "config.yaml").is_file():
-        sys.exit(f"hmrl: the config folder {CONF_DIR} is missing; install hmrl from its "
-                 "repository with `pip install -e .`")
-    return str(CONF_DIR)
-
-
-def run_config(cfg) -> "RunConfig":  # noqa: F821, UP037 (imported lazily)
-    """The validated :class:`RunConfig` of a composed Hydra config (errors name the option)."""
-    from omegaconf import OmegaConf
-
-    from hmrl.config import from_dict
-    from hmrl.training import RunConfig
-
-    plain = OmegaConf.to_container(cfg, resolve=True)
-    plain.pop("experiment", None)
-    return from_dict(RunConfig, plain)
+from hmrl.experiment import conf_dir, run_config  # noqa: F401 (run_config: public here too)
 
 
 def _register_resolvers() -> None:
@@ -40,7 +21,7 @@ def _hydra_main(task, config_name: str = "config"):
 
     _register_resolvers()
 
-    @hydra.main(version_base="1.3", config_path=_conf_dir(), config_name=config_name)
+    @hydra.main(version_base="1.3", config_path=conf_dir(), config_name=config_name)
     def _main(cfg) -> None:
         from hydra.core.hydra_config import HydraConfig
         from hydra.types import RunMode
@@ -110,34 +91,15 @@ def _train(run, out_dir: Path) -> None:
 
 
 def _evaluate(run, out_dir: Path) -> None:
-    from hmrl.evaluation import evaluate
-    from hmrl.training.policy import load_actor
+    from hmrl.experiment import evaluate_run
 
-    human_only = run.fusion.mode == "human_only"
-    if human_only:
-        from hmrl.policies import ConstantPolicy
-
-        actor = ConstantPolicy((-1.0, 0.0))  # a_m is ignored: the operator drives
-    elif run.eval.scripted == "gap_follower":
-        from hmrl.policies import GapFollowerPolicy
-
-        actor = GapFollowerPolicy()
-    elif not run.eval.checkpoint:
-        sys.exit("hmrl-eval: set eval.checkpoint=<actor.pt or checkpoints/last.pt>")
-    else:
-        actor = load_actor(run.eval.checkpoint)
-    with_human = human_only or run.eval.with_human
-    result = evaluate(actor, run.env, run.eval.epochs, run.eval.episodes_per_epoch,
-                      run.eval.num_robots, seed=run.seed, progress=run.logger.progress_bar,
-                      fusion=run.fusion if with_human else None, human=run.human, ltp=run.ltp)
-    target = Path(run.eval.out_dir) if run.eval.out_dir else out_dir
-    result.write(target)
-    # what produced these numbers (checkpoint, env noise seed, env/fusion/human/LTP settings)
-    from hmrl.config import to_dict
-
-    (target / "eval_config.json").write_text(json.dumps(to_dict(run), indent=2) + "\n")
-    policy = run.eval.scripted or run.eval.checkpoint or "operator alone"
-    print(json.dumps({"policy": policy, **result.summary}))
+    try:
+        summary = evaluate_run(run, out_dir)
+    except ValueError as err:
+        if "eval.checkpoint" in str(err):
+            sys.exit(f"hmrl-eval: {err}")
+        raise
+    print(json.dumps(summary))
 
 
 def train_main() -> None:

@@ -35,9 +35,7 @@ MODELS = {
 
 
 def main(argv: list[str] | None = None) -> None:
-    from hydra import compose, initialize_config_dir
-
-    from hmrl.cli import _conf_dir, _evaluate, run_config
+    from hmrl.experiment import compose, evaluate_run
     from hmrl.plots import epoch_metrics
     from hmrl.reporting import aggregate, load_evaluations, markdown_table
 
@@ -54,35 +52,33 @@ def main(argv: list[str] | None = None) -> None:
     for label, (checkpoint, _) in MODELS.items():
         if not checkpoint.is_file():
             raise SystemExit(f"hmrl demo: the committed {label} policy {checkpoint} is missing")
-    with initialize_config_dir(version_base="1.3", config_dir=_conf_dir()):
-        for label, (checkpoint, extra) in MODELS.items():
-            out = args.out / label / f"eval_{args.env}"
-            overrides = [f"env={args.env}", *extra, f"eval.checkpoint={checkpoint}",
-                         f"seed={args.seed}", f"eval.epochs={args.epochs}",
-                         f"eval.episodes_per_epoch={args.episodes // args.epochs}",
-                         "logger.progress_bar=false"]
-            print(f"evaluating {label} ({args.episodes} episodes) ...", flush=True)
-            _evaluate(run_config(compose("config", overrides=overrides)), out)
-        rows = aggregate(load_evaluations(args.out))
-        order = list(MODELS)
-        rows.sort(key=lambda r: order.index(r.label) if r.label in order else len(order))
-        print()
-        print(markdown_table(rows))
-        figures = epoch_metrics({label: args.out / label / f"eval_{args.env}"
-                                 for label in MODELS}, args.out / "epochs")
-        trajectory = _trajectory(args, compose)
+    for label, (checkpoint, extra) in MODELS.items():
+        out = args.out / label / f"eval_{args.env}"
+        overrides = [f"env={args.env}", *extra, f"eval.checkpoint={checkpoint}",
+                     f"seed={args.seed}", f"eval.epochs={args.epochs}",
+                     f"eval.episodes_per_epoch={args.episodes // args.epochs}",
+                     "logger.progress_bar=false"]
+        print(f"evaluating {label} ({args.episodes} episodes) ...", flush=True)
+        evaluate_run(compose(overrides), out)
+    rows = aggregate(load_evaluations(args.out))
+    order = list(MODELS)
+    rows.sort(key=lambda r: order.index(r.label) if r.label in order else len(order))
+    print()
+    print(markdown_table(rows))
+    figures = epoch_metrics({label: args.out / label / f"eval_{args.env}"
+                             for label in MODELS}, args.out / "epochs")
+    trajectory = _trajectory(args)
     print("figures:", *figures, *trajectory)
 
 
-def _trajectory(args, compose):
+def _trajectory(args):
     """One HM-DRL episode (evaluation scenario ``seed``) with the LTPs it drove to."""
-    from hmrl.cli import run_config
     from hmrl.evaluation import run_episode
+    from hmrl.experiment import compose
     from hmrl.plots import trajectory
     from hmrl.training.policy import load_actor
 
-    cfg = run_config(compose("config", overrides=[f"env={args.env}", "experiment=hmdrl",
-                                                   f"seed={args.seed}"]))
+    cfg = compose([f"env={args.env}", "experiment=hmdrl", f"seed={args.seed}"])
     ep = run_episode(cfg, load_actor(HMCDM), args.seed)
     return trajectory(ep["arena"], ep["poses"], ep["goal"], args.out / "trajectory",
                       ltps=ep["ltps"],

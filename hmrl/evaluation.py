@@ -20,7 +20,8 @@ import torch
 from tensordict import TensorDictBase
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
-from hmrl.envs import EnvConfig, Scenario, make_env, make_scenario_source
+from hmrl.envs import EnvConfig, Scenario, make_scenario_source
+from hmrl.stack import build_stack
 
 __all__ = ["EVAL_NAMESPACE", "EvaluationResult", "EvaluationScenarios", "evaluate", "run_episode"]
 
@@ -86,7 +87,7 @@ class EvaluationResult:
 
 
 def evaluate(
-    policy: Callable[[TensorDictBase], TensorDictBase],
+    policy: Callable[[TensorDictBase], TensorDictBase] | None,
     env_config: EnvConfig | None = None,
     epochs: int = 100,
     episodes_per_epoch: int = 50,
@@ -100,7 +101,8 @@ def evaluate(
     """Run ``epochs x episodes_per_epoch`` evaluation episodes of ``policy``.
 
     ``policy`` maps a TensorDict with ``"observation"`` (and the env's other keys) to one with
-    ``"action"``; it runs under ``ExplorationType.DETERMINISTIC``. ``seed`` seeds only the env
+    ``"action"``; it runs under ``ExplorationType.DETERMINISTIC``; None for the Human strategy
+    (``fusion.mode="human_only"``). ``seed`` seeds only the env
     noise (and the operator); the scenarios are fixed by their index. With ``fusion`` (a
     :class:`~hmrl.human.FusionConfig` whose mode is not ``none``) and ``human``, a human
     operator takes part as in training; episodes then also report the takeover rate. With
@@ -112,17 +114,12 @@ def evaluate(
     total = epochs * episodes_per_epoch
     num_robots = min(num_robots, total)
     scenarios = EvaluationScenarios(make_scenario_source(env_config.scenario))
-    env = make_env(num_robots, env_config, seed=seed, scenario_source=scenarios)
     with_human = fusion is not None and fusion.mode != "none"
-    if with_human:
-        from hmrl.human import add_human_transforms
-
-        add_human_transforms(env, fusion, human, seed)
     with_ltp = ltp is not None and ltp.enabled
-    if with_ltp:
-        from hmrl.ltp import add_ltp
-
-        add_ltp(env, ltp)
+    stack = build_stack(num_robots, env_config, seed, fusion=fusion if with_human else None,
+                        human=human, ltp=ltp, scenario_source=scenarios)
+    env = stack.env
+    policy = stack.policy(policy)
     base = env.base_env
     rows: dict[int, dict] = {}
     ret = np.zeros(num_robots)
@@ -151,7 +148,7 @@ def evaluate(
             stuck |= nxt["info", "stuck"][:, 0].numpy()
             steps += 1
             if with_human:
-                active += nxt["hmcdm", "human_active"][:, 0].numpy()
+                active += out["human", "active"][:, 0].numpy()
             if with_ltp:
                 ltp_steps += nxt["ltp", "engaged"][:, 0].numpy()
                 ltp_human += nxt["ltp", "human"][:, 0].numpy()
@@ -209,15 +206,11 @@ def run_episode(cfg, policy, scenario_index: int = 0) -> dict:
     Returns ``arena``, ``goal``, ``poses`` ``[T + 1, 3]`` (world frame), ``ltps`` (the LTPs
     driven to, ``[K, 2]``, or None), ``outcome``, ``steps`` and ``presses`` (LTP key presses).
     """
-    env = make_env(1, cfg.env, seed=cfg.seed, scenario_source=EvaluationScenarios(
-        make_scenario_source(cfg.env.scenario), scenario_index))
-    if cfg.eval.with_human and cfg.fusion.mode != "none":
-        from hmrl.human import add_human_transforms
-
-        add_human_transforms(env, cfg.fusion, cfg.human, cfg.seed)
-    from hmrl.ltp import add_ltp
-
-    add_ltp(env, cfg.ltp)
+    with_human = cfg.eval.with_human or cfg.fusion.mode == "human_only"
+    stack = build_stack(1, cfg.env, cfg.seed, fusion=cfg.fusion if with_human else None,
+                        human=cfg.human, ltp=cfg.ltp, scenario_source=EvaluationScenarios(
+                            make_scenario_source(cfg.env.scenario), scenario_index))
+    env, policy = stack.env, stack.policy(policy)
     with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
         out = env.rollout(cfg.env.termination.max_steps, policy, break_when_any_done=True)
     scenario = env.base_env.scenarios[0]

@@ -4,8 +4,10 @@ Each takes its key names as arguments and works on any TorchRL env that provides
 
 - :class:`HumanInput` asks an :class:`~hmrl.human.Operator` for a_h every step;
 - :class:`HMCDMFusion` executes ``a = w_m a_m + (1 - w_m) a_h`` where the human is active, with
-  w_m from a :class:`MachineWeight` schedule; :func:`executed_action_postproc` /
-  :data:`store_executed_action` make the collector store the fused action;
+  w_m from a :class:`MachineWeight` schedule;
+- :class:`HMCDMPolicy` puts both in the behaviour policy (the default: a collector then stores
+  the fused action as it is); on an env's inverse path instead, the collector needs
+  ``postproc=`` :data:`store_executed_action` (:func:`executed_action_postproc`);
 - :class:`LTPGoal` substitutes the goal with local target points;
 - :class:`LocalOptimumDetector` (and :func:`alert_detector`) flag stagnation;
 - :func:`nav_observation` concatenates the paper's 24-dim state.
@@ -15,6 +17,7 @@ from hmrl.envs.transforms import LocalOptimumDetector, nav_observation
 from hmrl.human.transforms import (
     HMCDM_KEYS,
     HMCDMFusion,
+    HMCDMPolicy,
     HumanInput,
     MachineWeight,
     alert_detector,
@@ -26,6 +29,7 @@ from hmrl.ltp.transform import LTPGoal, add_ltp
 __all__ = [
     "HMCDM_KEYS",
     "HMCDMFusion",
+    "HMCDMPolicy",
     "HumanInput",
     "LTPGoal",
     "LocalOptimumDetector",

@@ -85,9 +85,7 @@ def _alive(pid: int) -> bool:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from hydra import compose, initialize_config_dir
-
-    from hmrl.cli import _conf_dir, _evaluate, run_config
+    from hmrl.experiment import compose, evaluate_run
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("root", type=Path)
@@ -105,26 +103,25 @@ def main(argv: list[str] | None = None) -> int:
         print(f"evaluate_runs: no */actor.pt under {args.root}", file=sys.stderr)
         return 1
     failed = []
-    with initialize_config_dir(version_base="1.3", config_dir=_conf_dir()):
-        for out, overrides in todo:
-            if (out / "summary.json").exists() and not args.force:
-                print(f"skip (done): {out}")
-                continue
-            if not claim(out):
-                print(f"skip (another evaluate_runs.py is on it): {out}")
-                continue
-            overrides = [*overrides, f"eval.epochs={args.epochs}",
-                         f"eval.episodes_per_epoch={args.episodes}",
-                         "logger.progress_bar=false", f"eval.out_dir={quoted(out)}",
-                         *args.overrides]
-            print(f"evaluate: {out}  [{' '.join(overrides)}]", flush=True)
-            try:
-                _evaluate(run_config(compose("config", overrides=overrides)), out)
-            except Exception as err:  # keep going; say which one failed and why
-                failed.append((out, f"{type(err).__name__}: {err}"))
-                traceback.print_exc()
-            finally:
-                (out / CLAIM).unlink(missing_ok=True)
+    for out, overrides in todo:
+        if (out / "summary.json").exists() and not args.force:
+            print(f"skip (done): {out}")
+            continue
+        if not claim(out):
+            print(f"skip (another evaluate_runs.py is on it): {out}")
+            continue
+        overrides = [*overrides, f"eval.epochs={args.epochs}",
+                     f"eval.episodes_per_epoch={args.episodes}",
+                     "logger.progress_bar=false", f"eval.out_dir={quoted(out)}",
+                     *args.overrides]
+        print(f"evaluate: {out}  [{' '.join(overrides)}]", flush=True)
+        try:
+            evaluate_run(compose(overrides), out)
+        except Exception as err:  # keep going; say which one failed and why
+            failed.append((out, f"{type(err).__name__}: {err}"))
+            traceback.print_exc()
+        finally:
+            (out / CLAIM).unlink(missing_ok=True)
     for out, why in failed:
         print(f"FAILED {out}: {why}", file=sys.stderr)
     return 1 if failed else 0

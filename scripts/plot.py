@@ -40,15 +40,12 @@ def _pairs(items: list[str]) -> dict[str, list[Path]]:
 
 
 def _trajectory(args) -> None:
-    from hydra import compose, initialize_config_dir
-
-    from hmrl.cli import _conf_dir, run_config
     from hmrl.evaluation import run_episode
+    from hmrl.experiment import compose
     from hmrl.plots import trajectory
     from hmrl.training.policy import load_actor
 
-    with initialize_config_dir(version_base="1.3", config_dir=_conf_dir()):
-        cfg = run_config(compose("config", overrides=args.overrides))
+    cfg = compose(args.overrides)
     ep = run_episode(cfg, load_actor(args.checkpoint), args.scenario)
     title = f"scenario {args.scenario}: {ep['outcome']} in {ep['steps']} steps"
     print(*trajectory(ep["arena"], ep["poses"], ep["goal"], args.out, ltps=ep["ltps"],

@@ -110,27 +110,26 @@ def test_background_learner_feeds_the_control_actor():
     import torch
     from torchrl.data import Bounded
 
-    from hmrl.training import AlgoConfig, make_replay_buffer
+    from hmrl.training import AlgoConfig
     from hmrl.training.interactive import BackgroundLearner
-    from hmrl.training.td3 import make_td3
+    from hmrl.training.learner import Learner
 
     from .test_training import compose_run
 
     cfg = compose_run("model.actor_widths=[16,16]", "model.critic_widths=[16,16]")
-    td3 = make_td3(Bounded(-1.0, 1.0, shape=(2,)), cfg.model, cfg.algo, state_dim=24)
     algo = AlgoConfig(batch_size=8, buffer_size=100, init_random_frames=0, utd_ratio=1.0)
-    buffer = make_replay_buffer(algo)
-    n = 32
-    buffer.extend(TensorDict({
+    trainer = Learner(Bounded(-1.0, 1.0, shape=(2,)), 24, cfg.model, algo)
+    n = 20
+    batch = TensorDict({
         "observation": torch.randn(n, 24), "action": torch.rand(n, 2) * 2 - 1,
         ("next", "observation"): torch.randn(n, 24), ("next", "reward"): torch.randn(n, 1),
         ("next", "done"): torch.zeros(n, 1, dtype=torch.bool),
         ("next", "terminated"): torch.zeros(n, 1, dtype=torch.bool),
-        ("next", "truncated"): torch.zeros(n, 1, dtype=torch.bool)}, [n]))
-    learner = BackgroundLearner(td3, buffer, algo, publish_every=5)
+        ("next", "truncated"): torch.zeros(n, 1, dtype=torch.bool)}, [n])
+    learner = BackgroundLearner(trainer, publish_every=5)
     before = {k: v.clone() for k, v in learner.actor_state().items()}
     learner.start()
-    learner.offer(20, 20)
+    learner.offer(batch)  # 20 frames at utd 1: 20 updates
     for _ in range(500):
         if learner.updates >= 20:
             break

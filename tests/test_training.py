@@ -29,8 +29,8 @@ def test_tiny_run_checkpoints_and_resumes(tmp_path):
     assert summary["frames"] == 400 and summary["updates"] > 0
     ckpt = load_checkpoint(tmp_path / "checkpoints" / "last.pt")
     assert ckpt["counters"]["frames"] == 400
-    assert set(ckpt) >= {"td3", "exploration", "counters", "rng", "env_rng", "config"}
-    sigma_before = float(ckpt["exploration"]["sigma"])
+    assert set(ckpt) >= {"learner", "policy", "env", "carrier", "counters", "rng", "config"}
+    sigma_before = float(ckpt["learner"]["noise"]["sigma"])
     with pytest.raises(FileExistsError, match="resume=true"):
         train(cfg, tmp_path)
     longer = compose_run(*TINY, "train.total_frames=600", "resume=true")
@@ -38,7 +38,8 @@ def test_tiny_run_checkpoints_and_resumes(tmp_path):
     assert summary["frames"] == 600
     ckpt = load_checkpoint(tmp_path / "checkpoints" / "last.pt")
     assert ckpt["counters"]["frames"] == 600
-    assert ckpt["td3"]["updates"] > 0 and float(ckpt["exploration"]["sigma"]) < sigma_before
+    learner = ckpt["learner"]
+    assert learner["td3"]["updates"] > 0 and float(learner["noise"]["sigma"]) < sigma_before
     frames = [int(r["frames"]) for r in csv.DictReader(open(tmp_path / "metrics.csv"))]
     assert frames == sorted(frames) and frames[-1] == 600 and len(set(frames)) == len(frames)
     # the saved actor is loadable and deterministic

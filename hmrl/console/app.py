@@ -44,57 +44,35 @@ MODES = {
 
 def build(mode: str, overrides: list[str], checkpoint: str | None, seed: int,
           record: str | None = None, run_dir: str | None = None):
-    """For a console mode: ``(env, reset, step, finish, cfg)`` — ``step(td)`` returns
+    """For a console mode: ``(stack, reset, step, finish, cfg)`` — ``step(td)`` returns
     ``(out, next_td)`` like ``env.step_and_maybe_reset``; ``finish()`` returns a summary."""
-    from hydra import compose, initialize_config_dir
-
-    from hmrl.cli import _conf_dir, run_config
-    from hmrl.envs import make_env
-    from hmrl.human import add_human_transforms
-    from hmrl.ltp import add_ltp
+    from hmrl.experiment import compose, load_policy, make_stack
 
     if mode not in MODES:
         raise SystemExit(f"hmrl-teleop: unknown mode {mode!r}; choose from {sorted(MODES)}")
     extra = [f"seed={seed}"] + ([f"++human.record_file={record}"] if record else [])
-    with initialize_config_dir(version_base="1.3", config_dir=_conf_dir()):
-        cfg = run_config(compose("config", overrides=[*MODES[mode], *overrides, *extra]))
+    if checkpoint:
+        extra.append(f"eval.checkpoint='{checkpoint}'")
+    cfg = compose([*MODES[mode], *overrides, *extra])
     if mode == "train":
         from hmrl.training.interactive import LiveTrainer
 
         trainer = LiveTrainer(cfg, run_dir or f"outputs/{cfg.name}_live/seed{seed}")
-        return trainer.env, trainer.reset, trainer.step, trainer.close, cfg
-    env = make_env(1, cfg.env, seed=seed)
-    if cfg.fusion.mode != "none":
-        add_human_transforms(env, cfg.fusion, cfg.human, seed)
-    add_ltp(env, cfg.ltp)
-    if cfg.fusion.mode == "human_only":
-        from hmrl.policies import ConstantPolicy
-
-        policy = ConstantPolicy((-1.0, 0.0))  # ignored: the person drives
-    elif checkpoint:
-        from hmrl.training.policy import load_actor
-
-        policy = load_actor(checkpoint)
-    else:
+        return trainer.stack, trainer.reset, trainer.step, trainer.close, cfg
+    stack = make_stack(cfg, "console")
+    if cfg.fusion.mode != "human_only" and not checkpoint:
         raise SystemExit(f"hmrl-teleop: mode {mode} needs --checkpoint (an actor.pt)")
+    policy = stack.policy(load_policy(cfg))
+    env = stack.env
 
     def step(td):
         return env.step_and_maybe_reset(policy(td))
 
     def finish():
-        env.close()
+        stack.close()
         return {}
 
-    return env, env.reset, step, finish, cfg
-
-
-def _operator(env):
-    from hmrl.human import HumanInput
-
-    for t in env.transform:
-        if isinstance(t, HumanInput):
-            return t.operator
-    return None
+    return stack, env.reset, step, finish, cfg
 
 
 def run(args) -> dict:
@@ -109,9 +87,9 @@ def run(args) -> dict:
     from hmrl.console.view import ConsoleView, frame_state
     from hmrl.human.devices import RecordingOperator
 
-    env, reset, step, finish, cfg = build(args.mode, args.overrides, args.checkpoint, args.seed,
-                                          args.record, args.run_dir)
-    base = env.base_env
+    stack, reset, step, finish, cfg = build(args.mode, args.overrides, args.checkpoint,
+                                            args.seed, args.record, args.run_dir)
+    base = stack.base
     pygame.display.init()
     td = reset()
     view = ConsoleView(base.scenarios[0].arena.bounds)
@@ -126,7 +104,7 @@ def run(args) -> dict:
             raise SystemExit("hmrl-teleop: --video needs imageio[ffmpeg] "
                              "(pip install 'imageio[ffmpeg]')") from None
         writer = imageio.get_writer(args.video, fps=round(1 / cfg.env.robot.dt))
-    operator = _operator(env)
+    operator = stack.operator
     recorder = operator if isinstance(operator, RecordingOperator) else None
     speed, paused, running = args.speed, False, True
     summary = {"steps": 0, "episodes": 0, "outcomes": [], "frames": 0}
@@ -163,11 +141,10 @@ def run(args) -> dict:
             state.status = f"speed x{speed:g}"
             view.observe(state)
             if recorder is not None:
-                rec = nxt.get("hmcdm", None)
                 fields = {"alert": state.alert, "ltp_human": state.human_ltp}
-                if rec is not None:
-                    fields.update(executed_action=rec["action"].tolist(),
-                                  human_active=rec["human_active"].reshape(-1).tolist())
+                if ("human", "active") in out.keys(True):
+                    fields.update(executed_action=out["action"].tolist(),
+                                  human_active=out["human", "active"].reshape(-1).tolist())
                 if state.selected is not None:
                     fields["ltp_selected"] = state.selected.tolist()
                 recorder.annotate(fields)

@@ -71,7 +71,8 @@ class LidarNavEnv(EnvBase):
         config: :class:`~hmrl.envs.config.EnvConfig`.
         scenario_source: where scenarios come from; default from ``config.scenario``.
         seed: seeds scenario sampling (one stream per robot) and the noise.
-        device: torch device of the output TensorDicts.
+        device: must be the CPU (pybullet simulates there; cast with TorchRL's
+            ``DeviceCastTransform`` or the collector's device arguments).
 
     The simulation state is kept in float64 numpy arrays (cheap small-array maths); outputs are
     float32 tensors.
@@ -87,8 +88,12 @@ class LidarNavEnv(EnvBase):
         seed: int | None = None,
         device: str | torch.device = "cpu",
     ) -> None:
-        if not isinstance(num_robots, int) or num_robots < 1:
+        if not isinstance(num_robots, int) or isinstance(num_robots, bool) or num_robots < 1:
             raise ValueError(f"num_robots must be an int >= 1, got {num_robots!r}")
+        if torch.device(device).type != "cpu":
+            raise ValueError(f"LidarNavEnv simulates on the CPU (pybullet); got device={device!r}"
+                             ". Move data to another device in the policy or with TorchRL's "
+                             "DeviceCastTransform / the collector's device arguments")
         super().__init__(batch_size=torch.Size([num_robots]), device=device)
         self.config = config = config or EnvConfig()
         self.num_robots = n = num_robots
@@ -158,6 +163,31 @@ class LidarNavEnv(EnvBase):
         for g, s in zip(self._scenario_rngs, state["scenario"], strict=True):
             g.bit_generator.state = s
         self._noise_rng.bit_generator.state = state["noise"]
+
+    # ------------------------------------------------------------------ run state
+    _STATE = ("_pose", "_goal", "_last_cmd", "_queue", "_steps", "_ranges", "_flags")
+
+    def get_extra_state(self) -> dict:
+        """Everything a resumed run needs to continue the current episodes exactly: poses,
+        goals, command queue, step counts, last scan, flags, the scenarios and the RNGs (part
+        of ``state_dict()``)."""
+        return {**{k: getattr(self, k).copy() for k in self._STATE},
+                "scenarios": list(self.scenarios), "rng": self.rng_state()}
+
+    def set_extra_state(self, state: dict) -> None:
+        if len(state["scenarios"]) != self.num_robots:
+            raise ValueError(f"env state is for {len(state['scenarios'])} robots, this env has "
+                             f"{self.num_robots}")
+        for k in self._STATE:
+            if getattr(self, k).shape != state[k].shape:
+                raise ValueError(f"env state {k} has shape {state[k].shape}, this env "
+                                 f"{getattr(self, k).shape} (another env config?)")
+            setattr(self, k, state[k].copy())
+        for i, scenario in enumerate(state["scenarios"]):
+            self.scenarios[i] = scenario
+            if scenario is not None:
+                self._install_arena(i, scenario.arena)
+        self.set_rng_state(state["rng"])
 
     # ------------------------------------------------------------------ geometry helpers
     def _install_arena(self, i: int, arena: Arena) -> None:

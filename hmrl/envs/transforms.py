@@ -9,6 +9,8 @@ from tensordict import NestedKey, TensorDictBase
 from torchrl.data import Categorical, Composite
 from torchrl.envs import CatTensors, Transform
 
+from hmrl.state import ResizingBuffers
+
 __all__ = ["OBSERVATION_KEYS", "LocalOptimumDetector", "nav_observation"]
 
 #: The parts of the paper's state, in its order: 20 sectors, goal (distance, bearing), last (v, w).
@@ -30,7 +32,7 @@ def nav_observation(
     return CatTensors(in_keys=list(in_keys), out_key=out_key, del_keys=False, sort=False)
 
 
-class LocalOptimumDetector(Transform):
+class LocalOptimumDetector(ResizingBuffers, Transform):
     """The paper's local-optimum rule: flags ``stuck`` when the robot has moved less than
     ``min_displacement`` (m) between the pose ``window`` steps ago and now.
 
@@ -46,14 +48,15 @@ class LocalOptimumDetector(Transform):
         super().__init__(in_keys=[pose_key], out_keys=[out_key])
         self.window = window
         self.min_displacement = min_displacement
-        self._history: torch.Tensor | None = None  # [*batch, window + 1, 2], ring buffer
-        self._count: torch.Tensor | None = None  # steps since reset, [*batch]
+        # buffers (in state_dict): positions [*batch, window + 1, 2] (ring), steps since reset
+        self.register_buffer("_history", torch.zeros(0, window + 1, 2))
+        self.register_buffer("_count", torch.zeros(0, dtype=torch.int64))
 
     def _reset(self, tensordict: TensorDictBase, tensordict_reset: TensorDictBase
                ) -> TensorDictBase:
         xy = tensordict_reset.get(self.in_keys[0])[..., :2]
         batch = xy.shape[:-1]
-        if self._history is None or self._history.shape[:-2] != batch:
+        if self._history.shape[:-2] != batch:
             self._history = xy.unsqueeze(-2).expand(*batch, self.window + 1, 2).clone()
             self._count = torch.zeros(batch, dtype=torch.int64, device=xy.device)
         mask = tensordict.get("_reset", None) if tensordict is not None else None
@@ -65,7 +68,7 @@ class LocalOptimumDetector(Transform):
 
     def _step(self, tensordict: TensorDictBase, next_tensordict: TensorDictBase
               ) -> TensorDictBase:
-        if self._history is None:
+        if not self._count.numel():
             raise RuntimeError("LocalOptimumDetector: reset the environment before stepping")
         xy = next_tensordict.get(self.in_keys[0])[..., :2]
         self._count += 1

@@ -25,6 +25,7 @@ from hmrl.human.operators import (
 from hmrl.human.transforms import (
     HMCDM_KEYS,
     HMCDMFusion,
+    HMCDMPolicy,
     HumanInput,
     MachineWeight,
     alert_detector,
@@ -38,6 +39,7 @@ __all__ = [
     "GamepadMapping",
     "GamepadOperator",
     "HMCDMFusion",
+    "HMCDMPolicy",
     "HumanConfig",
     "HumanInput",
     "KeyboardOperator",

@@ -7,6 +7,7 @@ ranges), an ``active`` flag (is the human intervening?) and optionally an LTP ch
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass
 from typing import Protocol
@@ -246,6 +247,23 @@ class SimulatedOperator:
         self._bout[robots] = 0
         self._elapsed[robots] = 0
         self._queue[robots] = 0.0
+
+    _STATE = ("_fields", "_true_fields", "_grids", "_hits", "_bout", "_elapsed", "_queue",
+              "_since_plan", "_stale")
+
+    def state_dict(self) -> dict:
+        """RNG and per-robot state (plans, maps seen, bouts, reaction queue), for checkpoints;
+        plain numpy data."""
+        state = {"rng": self.rng.bit_generator.state}
+        if hasattr(self, "env"):
+            state.update({k: copy.deepcopy(getattr(self, k)) for k in self._STATE})
+        return state
+
+    def load_state_dict(self, state: dict) -> None:
+        self.rng.bit_generator.state = state["rng"]
+        for k in self._STATE:
+            if k in state:
+                setattr(self, k, copy.deepcopy(state[k]))
 
     # ---------------------------------------------------------------- planning
     def _grid_of(self, i: int, fresh: bool) -> tuple[np.ndarray, tuple[float, float]]:

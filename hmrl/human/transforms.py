@@ -1,20 +1,23 @@
 """TorchRL transforms of the H-MCDM: ask the human, fuse, and hand the fused action to the
 replay buffer.
 
-Put them in this order (TorchRL applies the inverse path of a ``Compose`` last-to-first)::
+**In the behaviour policy** (the default, :class:`HMCDMPolicy`): the machine policy writes a_m,
+:class:`HumanInput` writes ``("human", "action")`` (actor space) and ``("human", "active")``,
+:class:`HMCDMFusion` moves a_m to ``("machine", "action")`` and writes the fused action to
+``"action"``. A TorchRL collector stores what the policy wrote, so the executed (fused) action
+reaches the replay buffer with nothing else to remember (TorchRL's exploration modules work
+the same way). The operator learns of new episodes from ``"is_init"``
+(``torchrl.envs.InitTracker``).
+
+**On the env** (the same two transforms on the inverse path, last-to-first in a ``Compose``)::
 
     Compose(nav_observation(), LocalOptimumDetector(...), alert_detector(),
             HMCDMFusion(weight), HumanInput(operator, weight))
 
-On the inverse path (before the env executes) ``HumanInput`` writes ``("human", "action")``
-(actor space) and ``("human", "active")``; ``HMCDMFusion`` moves the policy's action to
-``("machine", "action")`` and writes the fused action to ``"action"``, which the env executes.
-
-TorchRL's collector stores the *policy's* ``"action"``, not what an inverse transform wrote, so
-``HMCDMFusion`` also copies the executed action, a_m, a_h, the flag and w_m into the step's
-``"next"`` under ``"hmcdm"``; :func:`store_executed_action` (the collector's ``postproc``) puts
-them back at the root: ``"action"`` = executed (fused) action, ``("machine", "action")`` = a_m,
-``("human", ...)`` and ``"w_m"``. That is what the critic trains on.
+There TorchRL's collector still stores the *policy's* ``"action"``, not what an inverse
+transform wrote, so ``HMCDMFusion`` also copies the executed action, a_m, a_h, the flag and w_m
+into the step's ``("next", "hmcdm")`` and the collector needs ``postproc=``
+:data:`store_executed_action` to put them back at the root.
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ from collections.abc import Callable
 import numpy as np
 import torch
 from tensordict import TensorDictBase
+from tensordict.nn import TensorDictModuleBase
 from tensordict.utils import NestedKey
 from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import Transform
@@ -36,6 +40,7 @@ from hmrl.human.operators import Operator
 __all__ = [
     "HMCDM_KEYS",
     "HMCDMFusion",
+    "HMCDMPolicy",
     "HumanInput",
     "MachineWeight",
     "alert_detector",
@@ -47,10 +52,11 @@ __all__ = [
 HMCDM_KEYS = (("machine", "action"), ("human", "action"), ("human", "active"), "w_m")
 
 
-class MachineWeight:
+class MachineWeight(torch.nn.Module):
     """w_m per robot: ``constant`` (paper: 0.5), ``linear`` decay over training frames, or
     ``adaptive`` to the surroundings (lower near obstacles, from the smallest value under
-    ``clearance_key``, m)."""
+    ``clearance_key``, m). The frames seen (:meth:`step`) are a buffer, so the schedule is in
+    ``state_dict()`` and resumes where it stopped."""
 
     def __init__(self, kind: str = "constant", w_m: float = 0.5, w_end: float = 0.9,
                  decay_frames: int = 200_000, near: float = 0.5, far: float = 2.0,
@@ -62,21 +68,23 @@ class MachineWeight:
                 raise ValueError(f"fusion.{name} must be in [0, 1], got {value}")
         if kind == "adaptive" and not 0 <= near < far:
             raise ValueError("fusion: adaptive w_m needs 0 <= near < far (m)")
+        super().__init__()
         self.kind, self.w_m, self.w_end = kind, w_m, w_end
         self.decay_frames, self.near, self.far = decay_frames, near, far
         self.clearance_key = clearance_key
-        self.frames = 0
+        self.register_buffer("frames", torch.zeros((), dtype=torch.int64))
 
     def step(self, frames: int) -> None:
+        """``frames`` more env frames of training (advances the linear schedule)."""
         self.frames += frames
 
-    def __call__(self, tensordict: TensorDictBase) -> torch.Tensor:
+    def forward(self, tensordict: TensorDictBase) -> torch.Tensor:
         n = tensordict.batch_size[0]
         if self.kind == "adaptive":
             clearance = tensordict.get(self.clearance_key).amin(-1, keepdim=True)
             return adaptive_weight(clearance, self.w_m, self.w_end, self.near, self.far)
         w = self.w_m if self.kind == "constant" else linear_weight(
-            self.frames, self.w_m, self.w_end, self.decay_frames)
+            int(self.frames), self.w_m, self.w_end, self.decay_frames)
         return torch.full((n, 1), float(w))
 
 
@@ -85,9 +93,14 @@ class HumanInput(Transform):
     space [-1, 1]^d), ``human_active_key`` [N, 1] and ``choice_key`` [N, 1] (an LTP number,
     -1 = none) for the fusion and the LTP transform.
 
-    The operator answers in physical units; ``to_actor`` maps them to actor space (default:
-    the inverse of Eq. (2) with the base env's ``config.robot`` v_max and w_max; pass
-    ``lambda a: a`` for an env whose operator already speaks actor space).
+    Two placements: in a behaviour policy (called as a module; pass ``env`` or call
+    :meth:`bind`; new episodes are read from ``init_key``, written by
+    ``torchrl.envs.InitTracker``), or on an env's inverse path (binds to its parent and hears
+    of resets from the env). The operator answers in physical units; ``to_actor`` maps them to
+    actor space (default: the inverse of Eq. (2) with the base env's ``config.robot`` v_max
+    and w_max; pass ``lambda a: a`` for an env whose operator already speaks actor space).
+    The operator's own state (``Operator.state_dict``, when it has one) is part of this
+    module's ``state_dict()``.
     """
 
     def __init__(self, operator: Operator, weight: MachineWeight,
@@ -95,29 +108,56 @@ class HumanInput(Transform):
                  action_key: NestedKey = "action",
                  human_action_key: NestedKey = ("human", "action"),
                  human_active_key: NestedKey = ("human", "active"),
-                 choice_key: NestedKey = ("human", "ltp_choice")) -> None:
+                 choice_key: NestedKey = ("human", "ltp_choice"),
+                 env=None, init_key: NestedKey = "is_init") -> None:
         super().__init__(in_keys=[], out_keys=[])
         self.operator = operator
         self.weight = weight
         self.to_actor = to_actor
         self.action_key, self.human_action_key = action_key, human_action_key
         self.human_active_key, self.choice_key = human_active_key, choice_key
-        self._bound = False
-        self.last_ltp_choice: torch.Tensor | None = None
+        self.init_key = init_key
+        self._env = None
+        if env is not None:
+            self.bind(env)
+
+    def bind(self, env) -> None:
+        """Attach the operator to ``env`` (a base env or a ``TransformedEnv`` over one)."""
+        self._env = getattr(env, "base_env", env)
+        self.operator.bind(self._env)
 
     def _base(self):
-        return self.parent.base_env if hasattr(self.parent, "base_env") else self.parent
+        if self._env is None:
+            if self.parent is None:
+                raise RuntimeError("HumanInput is not bound to an env: pass env=... or call "
+                                   ".bind(env) before using it in a policy")
+            self.bind(self.parent)
+        return self._env
+
+    def reset_robots(self, robots: np.ndarray) -> None:
+        """New episodes for ``robots`` (indices): the operator forgets their plans."""
+        self._base()
+        self.operator.reset(np.asarray(robots, dtype=np.int64))
 
     def _reset(self, tensordict, tensordict_reset):
-        base = self._base()
-        if not self._bound:
-            self.operator.bind(base)
-            self._bound = True
         n = tensordict_reset.batch_size[0]
+        self._base()
         mask = None if tensordict is None else tensordict.get("_reset", None)
         robots = np.arange(n) if mask is None else np.flatnonzero(mask.reshape(-1).numpy())
-        self.operator.reset(robots)
+        self.reset_robots(robots)
         return tensordict_reset
+
+    def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
+        """Policy placement: reset the operator where ``init_key`` is set, then ask it."""
+        self._base()
+        is_init = tensordict.get(self.init_key, None)
+        if is_init is None:
+            raise KeyError(f"HumanInput in a policy reads new episodes from {self.init_key!r}:"
+                           " add torchrl.envs.InitTracker() to the env")
+        robots = np.flatnonzero(is_init.reshape(-1).numpy())
+        if robots.size:
+            self.reset_robots(robots)
+        return self._inv_call(tensordict)
 
     def _actor_space(self, command: torch.Tensor) -> torch.Tensor:
         if self.to_actor is not None:
@@ -126,7 +166,9 @@ class HumanInput(Transform):
         return velocity_to_action(command, robot.v_max, robot.w_max).clamp(-1, 1)
 
     def _inv_call(self, tensordict: TensorDictBase) -> TensorDictBase:
-        machine = tensordict.get(self.action_key)
+        machine = tensordict.get(self.action_key, None)
+        if machine is None:
+            raise KeyError(f"HumanInput: no machine action under {self.action_key!r}")
         command = self.operator.command(tensordict, machine, self.weight(tensordict))
         human = self._actor_space(command.action).to(machine.dtype)
         if human.shape != machine.shape:
@@ -137,8 +179,17 @@ class HumanInput(Transform):
         tensordict.set(self.human_action_key, human)
         tensordict.set(self.human_active_key, command.active.reshape(-1, 1))
         tensordict.set(self.choice_key, command.ltp_choice.reshape(-1, 1))
-        self.last_ltp_choice = command.ltp_choice
         return tensordict
+
+    def get_extra_state(self) -> dict:
+        state = getattr(self.operator, "state_dict", None)
+        return {"operator": state() if state is not None else {}}
+
+    def set_extra_state(self, state: dict) -> None:
+        load = getattr(self.operator, "load_state_dict", None)
+        if load is not None and state.get("operator"):
+            self._base()  # the operator's per-robot state is sized at bind
+            load(state["operator"])
 
 
 class HMCDMFusion(Transform):
@@ -147,8 +198,8 @@ class HMCDMFusion(Transform):
     ``mode="human_only"`` executes a_h always (the paper's Human strategy). Reads the policy's
     ``action_key`` and the human's ``human_action_key`` / ``human_active_key``; writes the
     fused action to ``action_key`` (what the env executes), a_m to ``machine_action_key`` and
-    w_m to ``w_m_key``, and a copy of all of it under ``("next", record_key)`` for
-    :func:`executed_action_postproc`.
+    w_m to ``w_m_key``. In a policy (:class:`HMCDMPolicy`) that is all; on an env it also
+    copies all of it under ``("next", record_key)`` for :func:`executed_action_postproc`.
     """
 
     def __init__(self, weight: MachineWeight, mode: str = "fuse",
@@ -165,6 +216,10 @@ class HMCDMFusion(Transform):
         self.action_key, self.machine_action_key = action_key, machine_action_key
         self.human_action_key, self.human_active_key = human_action_key, human_active_key
         self.w_m_key, self.record_key = w_m_key, record_key
+
+    def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
+        """Policy placement: the same fusion, called as a module."""
+        return self._inv_call(tensordict)
 
     def _inv_call(self, tensordict: TensorDictBase) -> TensorDictBase:
         machine = tensordict.get(self.action_key)
@@ -219,6 +274,34 @@ class HMCDMFusion(Transform):
             human_active=Categorical(2, shape=(n, 1), dtype=torch.bool),
             w_m=Unbounded(shape=(n, 1)), shape=(n,))
         return observation_spec
+
+
+class HMCDMPolicy(TensorDictModuleBase):
+    """The H-MCDM behaviour policy: ``machine`` writes a_m to ``"action"``, ``human``
+    (:class:`HumanInput`, bound to the env) adds a_h, ``fusion`` (:class:`HMCDMFusion`) writes
+    the fused action to ``"action"`` and keeps a_m under ``("machine", "action")``.
+
+    A collector over this policy stores the executed action with no postproc. ``machine=None``
+    (the Human strategy, ``fusion.mode="human_only"``): a_m is zero and ignored.
+    """
+
+    def __init__(self, machine: Callable[[TensorDictBase], TensorDictBase] | None,
+                 human: HumanInput, fusion: HMCDMFusion) -> None:
+        super().__init__()
+        if machine is None and fusion.mode != "human_only":
+            raise ValueError("HMCDMPolicy: machine=None is only for fusion mode 'human_only'")
+        self.machine, self.human, self.fusion = machine, human, fusion
+        self.in_keys = list(getattr(machine, "in_keys", ["observation"]))
+        self.out_keys = [fusion.action_key, fusion.machine_action_key, human.human_action_key,
+                         human.human_active_key, human.choice_key, fusion.w_m_key]
+
+    def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
+        if self.machine is not None:
+            tensordict = self.machine(tensordict)
+        else:
+            dim = self.fusion._action_dim()
+            tensordict.set(self.fusion.action_key, torch.zeros(*tensordict.batch_size, dim))
+        return self.fusion(self.human(tensordict))
 
 
 def _blank_record(n: int, d: int = 2) -> dict[str, torch.Tensor]:

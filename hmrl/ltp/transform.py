@@ -246,6 +246,22 @@ class LTPGoal(Transform):
         for name in ("selected", "steps_on", "human", "shown", "shown_ok"):
             getattr(self, "_" + name)[keep] = saved[name][keep]
 
+    def get_extra_state(self) -> dict:
+        """The memories, the target in force and the last outputs (in ``state_dict()``)."""
+        if self.memory is None:
+            return {}
+        return {"state": self._state(), "out": {k: v.clone() for k, v in self._out.items()}}
+
+    def set_extra_state(self, state: dict) -> None:
+        if not state:
+            self.memory = self._out = None
+            return
+        saved = state["state"]
+        n = saved["xy"].shape[0]
+        self._blank_state(n)
+        self._merge_state(saved, torch.ones(n, dtype=torch.bool))
+        self._out = {k: v.clone() for k, v in state["out"].items()}
+
     def transform_observation_spec(self, observation_spec: Composite) -> Composite:
         n, k = observation_spec.shape[0], self.config.top_k
         boolean = {"shape": (n, 1), "dtype": torch.bool}

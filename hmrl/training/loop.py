@@ -1,36 +1,38 @@
-"""The training loop: a TorchRL ``Collector`` over the batched env, TD3 updates, logging,
-periodic evaluation and checkpoints. One loop for every experiment; they differ in config."""
+"""The training loop: a TorchRL ``Collector`` over the training stack, TD3 updates, logging,
+periodic evaluation and checkpoints. One loop for every experiment; they differ in config.
+
+The behaviour policy is ``stack.policy(RandomWarmup(actor + noise))``: with a human it fuses
+a_m and a_h itself, so the collector stores the executed action (docs/hmcdm.md). A checkpoint
+holds the ``state_dict`` of every stateful part (learner, behaviour policy with its warm-up,
+noise, w_m schedule and operator, env stack with its episodes in progress, global RNGs,
+cadences and the metrics window), so a resumed run continues exactly where it stopped.
+"""
 
 from __future__ import annotations
 
+import copy
 import csv
-import dataclasses
 import json
 import math
+import shutil
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import torch
+from tensordict import TensorDict
 from torchrl.collectors import Collector
-from torchrl.envs import RewardSum
 
 from hmrl.config import to_dict
-from hmrl.envs import make_env
 from hmrl.evaluation import evaluate
-from hmrl.human import HMCDM_KEYS, add_human_transforms, store_executed_action
-from hmrl.ltp import add_ltp
+from hmrl.stack import make_stack
 from hmrl.training.checkpoint import load_checkpoint, rng_state, save_checkpoint, set_rng_state
 from hmrl.training.config import RunConfig
-from hmrl.training.td3 import (
-    REPLAY_KEYS,
-    make_exploration_policy,
-    make_replay_buffer,
-    make_td3,
-    td3_update,
-)
+from hmrl.training.exploration import RandomWarmup
+from hmrl.training.learner import Learner
 
-__all__ = ["CHECKPOINT", "train"]
+__all__ = ["CHECKPOINT", "save_policy", "train"]
 
 CHECKPOINT = "checkpoints/last.pt"
 
@@ -45,13 +47,20 @@ METRIC_FIELDS = (
 class MetricsLog:
     """``metrics.csv`` (one row per log step) and, optionally, TensorBoard scalars."""
 
-    def __init__(self, run_dir: Path, backend: str, append: bool) -> None:
+    def __init__(self, run_dir: Path, backend: str, keep_rows: int | None = None) -> None:
+        """``keep_rows``: resume after that many rows (rows written after the checkpoint are
+        dropped, so none is lost or duplicated); None: a new file."""
         self.path = run_dir / "metrics.csv"
-        fresh = not (append and self.path.exists())
-        self._file = open(self.path, "w" if fresh else "a", newline="")
+        kept: list[dict] = []
+        if keep_rows is not None and self.path.exists():
+            with open(self.path, newline="") as f:
+                kept = list(csv.DictReader(f))[:keep_rows]
+        self._file = open(self.path, "w", newline="")
         self._writer = csv.DictWriter(self._file, fieldnames=METRIC_FIELDS)
-        if fresh:
-            self._writer.writeheader()
+        self._writer.writeheader()
+        self._writer.writerows(kept)
+        self._file.flush()
+        self.rows = len(kept)
         self._tb = None
         if backend == "tensorboard":
             from torchrl.record.loggers import TensorboardLogger
@@ -61,6 +70,7 @@ class MetricsLog:
     def write(self, row: dict) -> None:
         self._writer.writerow({k: row.get(k, "") for k in METRIC_FIELDS})
         self._file.flush()
+        self.rows += 1
         if self._tb is not None:
             for k, v in row.items():
                 if k != "frames" and isinstance(v, (int, float)) and math.isfinite(v):
@@ -70,21 +80,97 @@ class MetricsLog:
         self._file.close()
 
 
-def _make_train_env(cfg: RunConfig):
-    """The standard env stack, the H-MCDM transforms when fusion is on, and episode returns.
+@dataclass
+class Every:
+    """A cadence in env frames: due at the first check and then once ``period`` frames have
+    passed since it last fired (``period <= 0``: never)."""
 
-    Returns the env and the w_m schedule (None without fusion)."""
-    env_config = cfg.env
-    if cfg.train.min_start_goal_distance is not None:
-        env_config = dataclasses.replace(env_config, scenario=dataclasses.replace(
-            env_config.scenario, min_start_goal_distance=cfg.train.min_start_goal_distance))
-    env = make_env(cfg.train.num_robots, env_config, seed=cfg.seed)
-    weight = None
-    if cfg.fusion.mode != "none":
-        weight = add_human_transforms(env, cfg.fusion, cfg.human, cfg.seed)
-    add_ltp(env, cfg.ltp)  # LTPs during training too, when enabled (the paper: decision only)
-    env.append_transform(RewardSum())
-    return env, weight
+    period: int
+    next: int = 0
+
+    def due(self, frames: int) -> bool:
+        if self.period <= 0 or frames < self.next:
+            return False
+        self.next = frames + self.period
+        return True
+
+
+class _Run:
+    """What one training run is made of, built from its config (and its checkpoint)."""
+
+    def __init__(self, cfg: RunConfig, run_dir: Path) -> None:
+        self.cfg, self.run_dir = cfg, run_dir
+        self.stack = make_stack(cfg, "train")
+        env = self.stack.env
+        self.learner = Learner(env.action_spec_unbatched,
+                               env.observation_spec["observation"].shape[-1], cfg.model,
+                               cfg.algo, scratch_dir=str(run_dir / "buffer"),
+                               weight=self.stack.weight)
+        self.policy = self.stack.policy(RandomWarmup(
+            self.learner.exploration, env.action_spec_unbatched, cfg.algo.init_random_frames))
+        tc = cfg.train
+        self.counters = {"frames": 0, "episodes": 0, "wall_s": 0.0}
+        self.cadence = {"log": Every(tc.log_every_frames), "eval": Every(tc.eval_every_frames),
+                        "checkpoint": Every(tc.checkpoint_every_frames)}
+        self.window = _Window()
+        self.carrier: TensorDict | None = None  # the env's next input, when resumed
+        self.metrics_rows: int | None = None
+
+    # ------------------------------------------------------------------ checkpoints
+    def save(self, data, metrics_rows: int) -> None:
+        """Checkpoint after the batch ``data`` (None: before any batch of this process)."""
+        cfg, run_dir = self.cfg, self.run_dir
+        n = self.stack.base.num_robots
+        done = torch.zeros(n, dtype=torch.bool) if data is None else \
+            data["next", "done"][:, -1, 0]
+        if data is None:
+            returns = torch.zeros(n, 1) if self.carrier is None else \
+                self.carrier["episode_reward"]
+        else:
+            returns = data["next", "episode_reward"][:, -1] * ~done[:, None]
+        if self.stack.human is not None:  # idempotent: done now, not at the next step
+            self.stack.human.reset_robots(np.flatnonzero(done.numpy()))
+        dump = None
+        if cfg.train.save_buffer:
+            dump = f"buffer_dump_{self.counters['frames']}"
+            self.learner.buffer.dumps(run_dir / dump)
+        save_checkpoint(run_dir / CHECKPOINT, {
+            "config": to_dict(cfg),
+            "counters": dict(self.counters),
+            "cadence": {k: c.next for k, c in self.cadence.items()},
+            "learner": self.learner.state_dict(),
+            "policy": self.policy.state_dict(),
+            "env": self.stack.state_dict(),
+            "carrier": {"episode_reward": returns.clone()},
+            "window": copy.deepcopy(vars(self.window)),
+            "metrics_rows": metrics_rows,
+            "rng": rng_state(),
+            "buffer": dump,
+        })
+        for old in run_dir.glob("buffer_dump*"):  # older dumps belong to no checkpoint
+            if old.name != dump:
+                shutil.rmtree(old, ignore_errors=True)
+        save_policy(run_dir, cfg, self.learner.actor, self.counters["frames"])
+
+    def load(self, path: Path) -> None:
+        state = load_checkpoint(path)
+        self.learner.load_state_dict(state["learner"])
+        self.policy.load_state_dict(state["policy"])
+        self.stack.load_state_dict(state["env"])
+        self.counters.update(state["counters"])
+        for k, c in self.cadence.items():
+            c.next = state["cadence"][k]
+        vars(self.window).update(state["window"])
+        n = self.stack.base.num_robots
+        self.carrier = TensorDict({"_reset": torch.zeros(n, 1, dtype=torch.bool),
+                                   **state["carrier"]}, batch_size=[n])
+        self.metrics_rows = state["metrics_rows"]
+        set_rng_state(state["rng"])
+        dump = state.get("buffer")
+        if dump and (self.run_dir / dump).exists():
+            self.learner.buffer.loads(self.run_dir / dump)
+        print(f"resumed {self.run_dir} at frame {self.counters['frames']} "
+              f"({self.learner.td3.updates} updates, buffer {len(self.learner.buffer)})")
 
 
 def train(cfg: RunConfig, run_dir: str | Path) -> dict:
@@ -101,111 +187,88 @@ def train(cfg: RunConfig, run_dir: str | Path) -> dict:
     torch.set_num_threads(cfg.train.torch_threads)
     torch.manual_seed(cfg.seed)
     np.random.seed(cfg.seed)  # noqa: NPY002 (libraries drawing from the global RNG)
-
-    env, weight = _make_train_env(cfg)
-    replay_keys = REPLAY_KEYS + (HMCDM_KEYS if weight is not None else ())
-    action_spec = env.action_spec_unbatched
-    td3 = make_td3(action_spec, cfg.model, cfg.algo,
-                   state_dim=env.observation_spec["observation"].shape[-1])
-    policy, noise = make_exploration_policy(td3.actor, action_spec, cfg.algo)
-    buffer = make_replay_buffer(cfg.algo, scratch_dir=str(run_dir / "buffer"))
-
-    counters = {"frames": 0, "episodes": 0, "wall_s": 0.0, "next_log": 0, "next_eval": 0,
-                "next_ckpt": 0}
+    run = _Run(cfg, run_dir)
     if cfg.resume:
-        state = load_checkpoint(ckpt_path)
-        td3.load_state_dict(state["td3"])
-        noise.load_state_dict(state["exploration"])
-        counters.update(state["counters"])
-        set_rng_state(state["rng"])
-        env.base_env.set_rng_state(state["env_rng"])
-        if state.get("buffer") and (run_dir / "buffer_dump").exists():
-            buffer.loads(run_dir / "buffer_dump")
-        print(f"resumed {run_dir} at frame {counters['frames']} "
-              f"({td3.updates} updates, buffer {len(buffer)})")
+        run.load(ckpt_path)
     (run_dir / "config.json").write_text(json.dumps(to_dict(cfg), indent=2) + "\n")
-
-    tc, algo = cfg.train, cfg.algo
-    remaining = tc.total_frames - counters["frames"]
+    tc = cfg.train
+    remaining = tc.total_frames - run.counters["frames"]
     if remaining <= 0:
-        print(f"{run_dir}: already trained for {counters['frames']} frames")
-        return _finish(cfg, run_dir, td3, counters)
+        print(f"{run_dir}: already trained for {run.counters['frames']} frames")
+        return _finish(cfg, run_dir, run)
     collector = Collector(
-        env, policy, frames_per_batch=tc.frames_per_batch,
+        run.stack.env, run.policy, frames_per_batch=tc.frames_per_batch,
         total_frames=math.ceil(remaining / tc.frames_per_batch) * tc.frames_per_batch,
-        init_random_frames=max(0, algo.init_random_frames - counters["frames"]),
-        auto_register_policy_transforms=True,
-        postproc=store_executed_action if weight is not None else None,
-    )
-    log = MetricsLog(run_dir, cfg.logger.backend, append=cfg.resume)
-    bar = None
-    if cfg.logger.progress_bar:
-        from tqdm import tqdm
-
-        bar = tqdm(total=tc.total_frames, initial=counters["frames"], unit="frame",
-                   desc=cfg.name, dynamic_ncols=True)
-    window = _Window()
-    t_start = time.perf_counter() - counters["wall_s"]
-    t_env = time.perf_counter()
-    update_debt = 0.0
+        auto_register_policy_transforms=True)
+    if run.carrier is not None:  # continue the episodes in progress (a no-op reset)
+        collector.reset(tensordict=run.carrier)
+    log = MetricsLog(run_dir, cfg.logger.backend, keep_rows=run.metrics_rows)
+    bar = _progress_bar(cfg, run.counters["frames"])
     try:
-        for data in collector:
-            env_time = time.perf_counter() - t_env
-            frames = data.numel()
-            counters["frames"] += frames
-            buffer.extend(data.reshape(-1).select(*replay_keys))
-            noise.step(frames)
-            if weight is not None:
-                weight.step(frames)
-            window.add_episodes(data)
-            window.add_human(data)
-            t_learn = time.perf_counter()
-            updates = 0
-            # after a resume without a saved buffer, refill it before learning again
-            warm = max(algo.batch_size, min(algo.init_random_frames, counters["frames"]))
-            if counters["frames"] >= algo.init_random_frames and len(buffer) >= warm:
-                update_debt += frames * algo.utd_ratio
-                while update_debt >= 1:
-                    window.add_update(td3_update(td3, buffer.sample(), algo.policy_delay))
-                    update_debt -= 1
-                    updates += 1
-            learn_time = time.perf_counter() - t_learn
-            window.add_time(frames, env_time, updates, learn_time)
-            counters["wall_s"] = time.perf_counter() - t_start
-            if bar is not None:
-                bar.update(frames)
-            if counters["frames"] >= counters["next_eval"] and tc.eval_every_frames and \
-                    tc.eval_episodes:
-                window.eval_success = _quick_eval(cfg, td3.actor)
-                counters["next_eval"] = counters["frames"] + tc.eval_every_frames
-            if counters["frames"] >= counters["next_log"]:
-                row = window.flush(counters, td3, float(noise.sigma))
-                log.write(row)
-                if bar is not None:
-                    bar.set_postfix(ret=f"{row['episode_return']:.1f}",
-                                    succ=f"{row['success_rate']:.2f}", refresh=False)
-                counters["next_log"] = counters["frames"] + tc.log_every_frames
-            out_of_time = tc.max_wall_minutes and counters["wall_s"] > 60 * tc.max_wall_minutes
-            if counters["frames"] >= counters["next_ckpt"] or out_of_time:
-                _checkpoint(cfg, run_dir, td3, noise, counters, env, buffer)
-                counters["next_ckpt"] = counters["frames"] + tc.checkpoint_every_frames
-            enough = tc.max_episodes and counters["episodes"] + window.episodes >= tc.max_episodes
-            if out_of_time:
-                print(f"stopping: wall-clock budget of {tc.max_wall_minutes} min reached")
-            if enough:
-                print(f"stopping: {tc.max_episodes} episodes reached")
-            if out_of_time or enough:
-                break
-            t_env = time.perf_counter()
-        if window.frames:
-            log.write(window.flush(counters, td3, float(noise.sigma)))
+        _collect_and_learn(run, collector, log, bar)
     finally:
         collector.shutdown()
         log.close()
         if bar is not None:
             bar.close()
-    _checkpoint(cfg, run_dir, td3, noise, counters, env, buffer)
-    return _finish(cfg, run_dir, td3, counters)
+    return _finish(cfg, run_dir, run)
+
+
+def _collect_and_learn(run: _Run, collector, log: MetricsLog, bar) -> None:
+    cfg, tc, learner, window, counters = run.cfg, run.cfg.train, run.learner, run.window, \
+        run.counters
+    t_start = time.perf_counter() - counters["wall_s"]
+    t_env = time.perf_counter()
+    data = None
+    for data in collector:
+        env_time = time.perf_counter() - t_env
+        frames = learner.observe(data)
+        counters["frames"] += frames
+        window.add_episodes(data)
+        window.add_human(data)
+        t_learn = time.perf_counter()
+        updates = learner.owed()
+        for _ in range(updates):
+            window.add_update(learner.update())
+        window.add_time(frames, env_time, updates, time.perf_counter() - t_learn)
+        counters["wall_s"] = time.perf_counter() - t_start
+        if bar is not None:
+            bar.update(frames)
+        if tc.eval_episodes and run.cadence["eval"].due(counters["frames"]):
+            window.eval_success = _quick_eval(cfg, learner.actor)
+        if run.cadence["log"].due(counters["frames"]):
+            _log_row(log, window, counters, learner, bar)
+        out_of_time = tc.max_wall_minutes and counters["wall_s"] > 60 * tc.max_wall_minutes
+        enough = tc.max_episodes and counters["episodes"] + window.episodes >= tc.max_episodes
+        if run.cadence["checkpoint"].due(counters["frames"]) or out_of_time:
+            run.save(data, log.rows)
+        if out_of_time:
+            print(f"stopping: wall-clock budget of {tc.max_wall_minutes} min reached")
+        if enough:
+            print(f"stopping: {tc.max_episodes} episodes reached")
+        if out_of_time or enough:
+            break
+        t_env = time.perf_counter()
+    if window.frames:
+        _log_row(log, window, counters, learner, bar)
+    run.save(data, log.rows)
+
+
+def _log_row(log: MetricsLog, window, counters: dict, learner: Learner, bar) -> None:
+    row = window.flush(counters, learner.td3, float(learner.noise.sigma))
+    log.write(row)
+    if bar is not None:
+        bar.set_postfix(ret=f"{row['episode_return']:.1f}", succ=f"{row['success_rate']:.2f}",
+                        refresh=False)
+
+
+def _progress_bar(cfg: RunConfig, initial: int):
+    if not cfg.logger.progress_bar:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=cfg.train.total_frames, initial=initial, unit="frame", desc=cfg.name,
+                dynamic_ncols=True)
 
 
 def _quick_eval(cfg: RunConfig, actor) -> float:
@@ -215,28 +278,25 @@ def _quick_eval(cfg: RunConfig, actor) -> float:
     return result.summary["success_rate"]
 
 
-def _checkpoint(cfg, run_dir, td3, noise, counters, env, buffer) -> None:
-    if cfg.train.save_buffer:
-        buffer.dumps(run_dir / "buffer_dump")
-    save_checkpoint(run_dir / CHECKPOINT, {
-        "config": to_dict(cfg),
-        "td3": td3.state_dict(),
-        "exploration": noise.state_dict(),
-        "counters": dict(counters),
-        "rng": rng_state(),
-        "env_rng": env.base_env.rng_state(),
-        "buffer": cfg.train.save_buffer,
-    })
-    torch.save({"config": to_dict(cfg), "actor": td3.actor.state_dict(),
-                "frames": counters["frames"]}, run_dir / "actor.pt")
+def save_policy(run_dir: Path, cfg: RunConfig, actor: torch.nn.Module, frames: int) -> Path:
+    """``actor.pt``: the config and the actor's parameters (what evaluation loads), written
+    atomically."""
+    return save_checkpoint(Path(run_dir) / "actor.pt", {
+        "config": to_dict(cfg), "actor": actor.state_dict(), "frames": frames})
 
 
-def _finish(cfg, run_dir, td3, counters) -> dict:
-    summary = {"name": cfg.name, "seed": cfg.seed, "frames": counters["frames"],
-               "updates": td3.updates, "episodes": counters["episodes"],
-               "wall_s": round(counters["wall_s"], 1)}
-    (run_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+def write_summary(run_dir: Path, cfg: RunConfig, frames: int, updates: int, episodes: int,
+                  wall_s: float) -> dict:
+    summary = {"name": cfg.name, "seed": cfg.seed, "frames": frames, "updates": updates,
+               "episodes": episodes, "wall_s": round(wall_s, 1)}
+    (Path(run_dir) / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return summary
+
+
+def _finish(cfg, run_dir, run: _Run) -> dict:
+    c = run.counters
+    return write_summary(run_dir, cfg, c["frames"], run.learner.td3.updates, c["episodes"],
+                         c["wall_s"])
 
 
 class _Window:

@@ -25,8 +25,9 @@ def load_actor(path: str | Path, state_dim: int = 24):
     if "actor" in state:
         actor.load_state_dict(state["actor"])
     else:  # a training checkpoint: the actor's parameters live in the TD3 loss module
+        td3 = state["learner"]["td3"] if "learner" in state else state["td3"]
         params = {k.removeprefix("actor_network_params."): v
-                  for k, v in state["td3"]["loss"].items()
+                  for k, v in td3["loss"].items()
                   if k.startswith("actor_network_params.")}
         actor.load_state_dict(params)
     actor.eval()

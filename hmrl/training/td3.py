@@ -137,7 +137,8 @@ def make_replay_buffer(algo: AlgoConfig, scratch_dir: str | None = None
     """Uniform replay; memmap storage (on disk) or in-RAM tensors. Extend it with
     ``data.select(*REPLAY_KEYS)`` so that only what TD3 trains on is kept."""
     if algo.buffer_storage == "memmap":
-        storage = LazyMemmapStorage(algo.buffer_size, scratch_dir=scratch_dir)
+        # existsok: a resumed run reuses its scratch files (they are refilled, or loaded)
+        storage = LazyMemmapStorage(algo.buffer_size, scratch_dir=scratch_dir, existsok=True)
     else:
         storage = LazyTensorStorage(algo.buffer_size)
     return TensorDictReplayBuffer(storage=storage, sampler=RandomSampler(),

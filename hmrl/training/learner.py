@@ -1,0 +1,89 @@
+"""The learner shared by :func:`~hmrl.training.train` and the live trainer: TD3 on a replay
+buffer, with the update-to-data bookkeeping and the schedules that advance with env frames."""
+
+from __future__ import annotations
+
+import torch
+from tensordict import TensorDictBase
+
+from hmrl.training.config import AlgoConfig, ModelConfig
+from hmrl.training.td3 import (
+    REPLAY_KEYS,
+    TD3,
+    make_exploration_policy,
+    make_replay_buffer,
+    make_td3,
+    td3_update,
+)
+
+__all__ = ["STORED_KEYS", "Learner"]
+
+#: What the buffer keeps: the TD3 transition and, when a human took part, a_m, a_h, the
+#: human's flag and w_m ("action" is always what the env executed).
+STORED_KEYS = (*REPLAY_KEYS, ("machine", "action"), ("human", "action"), ("human", "active"),
+               "w_m")
+
+
+class Learner:
+    """TD3 (:func:`~hmrl.training.td3.make_td3`), its exploration noise, a replay buffer and the
+    w_m schedule (``weight``, or None).
+
+    :meth:`observe` stores a batch and advances the schedules; :meth:`owed` says how many
+    updates ``utd_ratio`` allows now; :meth:`update` runs one. ``state_dict()`` has everything
+    but the buffer's content.
+    """
+
+    def __init__(self, action_spec, state_dim: int, model: ModelConfig, algo: AlgoConfig,
+                 scratch_dir: str | None = None, weight=None) -> None:
+        self.algo = algo
+        self.td3: TD3 = make_td3(action_spec, model, algo, state_dim=state_dim)
+        self.exploration, self.noise = make_exploration_policy(self.td3.actor, action_spec,
+                                                               algo)
+        self.buffer = make_replay_buffer(algo, scratch_dir=scratch_dir)
+        self.weight = weight
+        self.frames = 0
+        self._debt = 0.0
+
+    @property
+    def actor(self) -> torch.nn.Module:
+        return self.td3.actor
+
+    def observe(self, data: TensorDictBase) -> int:
+        """Store the batch (its executed actions) and advance noise and w_m; returns frames."""
+        frames = data.numel()
+        self.buffer.extend(data.reshape(-1).select(*STORED_KEYS, strict=False))
+        self.frames += frames
+        self.noise.step(frames)
+        if self.weight is not None:
+            self.weight.step(frames)
+        if self.ready():
+            self._debt += frames * self.algo.utd_ratio
+        return frames
+
+    def ready(self) -> bool:
+        """Learning starts after the warm-up and once the buffer holds a batch (after a resume
+        without a saved buffer: once it is refilled up to the warm-up size)."""
+        algo = self.algo
+        warm = max(algo.batch_size, min(algo.init_random_frames, self.frames))
+        return self.frames >= algo.init_random_frames and len(self.buffer) >= warm
+
+    def owed(self) -> int:
+        """Updates due now (``utd_ratio`` per frame observed since learning started)."""
+        return int(self._debt)
+
+    def update(self) -> dict[str, float]:
+        """One TD3 update on a uniform batch (the actor every ``policy_delay``-th)."""
+        self._debt = max(0.0, self._debt - 1)
+        return td3_update(self.td3, self.buffer.sample(), self.algo.policy_delay)
+
+    def state_dict(self) -> dict:
+        return {"td3": self.td3.state_dict(), "noise": self.noise.state_dict(),
+                "frames": self.frames, "debt": self._debt,
+                "weight": None if self.weight is None else self.weight.state_dict()}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.td3.load_state_dict(state["td3"])
+        self.noise.load_state_dict(state["noise"])
+        self.frames, self._debt = int(state["frames"]), float(state["debt"])
+        if self.weight is not None and state.get("weight") is not None:
+            self.weight.load_state_dict(state["weight"])
