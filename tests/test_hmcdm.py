@@ -228,3 +228,72 @@ def test_bouts_start_with_a_perception_delay_and_full_time_drives_always():
     out = alone.rollout(20, ConstantPolicy((-1.0, 0.0)), break_when_any_done=True)
     # with no bouts at all, full time still drives: the robot moves towards the goal
     assert float(out["next", "pose"][0, -1, 0]) > -2.0
+
+
+def _operator():
+    return SimulatedOperator(SimulatedOperatorConfig(map="true", bout_probability=0.3,
+                                                     bout_steps=(3, 6), reaction_steps=0,
+                                                     command_noise=0.0), seed=1)
+
+
+def test_collector_with_the_behaviour_policy_stores_the_fused_action_without_postproc():
+    from torchrl.envs import InitTracker
+
+    from hmrl.human import HMCDMPolicy
+    from hmrl.training.exploration import RandomWarmup
+
+    arena = make_arena(cylinders=[(0.0, 0.0, 0.5)], half=6.0)
+    weight = MachineWeight("constant", 0.5)
+    env = TransformedEnv(fixed_env(arena, (-3.0, 0.0, 0.0), (3.0, 0.0), num_robots=2),
+                         Compose(nav_observation(), LocalOptimumDetector(), InitTracker(),
+                                 alert_detector()))
+    machine = RandomWarmup(ConstantPolicy((1.0, 1.0)), env.action_spec_unbatched, frames=20)
+    policy = HMCDMPolicy(machine, HumanInput(_operator(), weight, env=env),
+                         HMCDMFusion(weight))
+    # the documented two lines: an env and the behaviour policy, nothing else to remember
+    collector = Collector(env, policy, frames_per_batch=40, total_frames=80)
+    data = torch.cat(list(collector), dim=-1)
+    collector.shutdown()
+    action, machine_action = data["action"], data["machine", "action"]
+    human, active = data["human", "action"], data["human", "active"]
+    torch.testing.assert_close(action, torch.where(active, 0.5 * machine_action + 0.5 * human,
+                                                   machine_action))
+    assert active.any() and (~active).any()
+    alive = ~data["next", "done"][..., 0]  # it is what the robot executed
+    pred = unicycle_step(data["pose"].double(), action_to_velocity(action.double(), 1.0, 1.0),
+                         0.1)
+    torch.testing.assert_close(pred[alive][..., :2].float(), data["next", "pose"][alive][..., :2],
+                               atol=1e-5, rtol=0)
+    warm = data[:, :10]  # the random warm-up steps are fused too
+    assert not torch.allclose(warm["machine", "action"], torch.tensor([1.0, 1.0]))
+    torch.testing.assert_close(data[:, 10:]["machine", "action"],
+                               torch.ones_like(data[:, 10:]["machine", "action"]))
+
+
+def test_policy_and_env_placements_store_the_same_transitions():
+    from torchrl.envs import InitTracker
+
+    from hmrl.human import HMCDMPolicy
+
+    arena = make_arena(cylinders=[(0.0, 0.0, 0.5)], half=6.0)
+    keys = ["action", ("machine", "action"), ("human", "action"), ("human", "active"), "w_m",
+            ("next", "pose")]
+    # env placement: the transforms on the inverse path + the documented postproc
+    env = hmcdm_env(arena, _operator())
+    collector = Collector(env, ConstantPolicy((1.0, 1.0)), frames_per_batch=40,
+                          total_frames=80, postproc=store_executed_action)
+    on_env = torch.cat([d.select(*keys) for d in collector], dim=-1)
+    collector.shutdown()
+    # policy placement
+    weight = MachineWeight("constant", 0.5)
+    env = TransformedEnv(fixed_env(arena, (-3.0, 0.0, 0.0), (3.0, 0.0), num_robots=2),
+                         Compose(nav_observation(), LocalOptimumDetector(), InitTracker(),
+                                 alert_detector()))
+    policy = HMCDMPolicy(ConstantPolicy((1.0, 1.0)), HumanInput(_operator(), weight, env=env),
+                         HMCDMFusion(weight))
+    collector = Collector(env, policy, frames_per_batch=40, total_frames=80)
+    in_policy = torch.cat([d.select(*keys) for d in collector], dim=-1)
+    collector.shutdown()
+    assert on_env["human", "active"].any()
+    for key in keys:
+        torch.testing.assert_close(in_policy[key], on_env[key], msg=str(key))

@@ -58,18 +58,26 @@ def test_a_failing_sweep_job_keeps_the_others_and_says_why(tmp_path):
     assert "failed" in out.stderr and "algo.tau=7" in out.stderr
 
 
-def test_evaluate_runs_covers_every_checkpoint_and_resumes(tmp_path):
+def _script(name: str):
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(name, ROOT / "scripts" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_evaluate_runs_covers_every_checkpoint_and_resumes(tmp_path, capsys):
     from hmrl.training import train
     from tests.test_training import compose_run
 
     # sweep folder names hold "=" and "," (the override grammar's): they must still evaluate
     for name in ("hmcdm_x,fusion.w_m=0.25_seed0", "basic_drl_x_seed1"):
         train(compose_run(*TINY), tmp_path / name)
-    script = str(ROOT / "scripts/evaluate_runs.py")
-    args = [sys.executable, script, str(tmp_path), "--ltp", "--epochs", "1", "--episodes", "2",
-            "eval.num_robots=2", "env.termination.max_steps=40"]
-    out = subprocess.run(args, capture_output=True, text=True, timeout=300, cwd=tmp_path)
-    assert out.returncode == 0, out.stderr[-2000:]
+    evaluate_runs = _script("evaluate_runs")  # in-process: the script's logic is under test
+    args = [str(tmp_path), "--ltp", "--epochs", "1", "--episodes", "2", "eval.num_robots=2",
+            "env.termination.max_steps=40"]
+    assert evaluate_runs.main(args) == 0
     done = sorted(p.parent.parent.name for p in tmp_path.glob("*/eval_standard/summary.json"))
     variant = "hmcdm_x,fusion.w_m=0.25_seed0"
     assert done == ["basic_drl_x_seed1", variant, f"hmdrl_on_{variant}", f"ltp_drl_on_{variant}"]
@@ -80,8 +88,9 @@ def test_evaluate_runs_covers_every_checkpoint_and_resumes(tmp_path):
     record = json.loads((tmp_path / "basic_drl_x_seed1/eval_standard/eval_config.json")
                         .read_text())
     assert record["seed"] == 0 and record["eval"]["checkpoint"].endswith("seed1/actor.pt")
-    again = subprocess.run(args, capture_output=True, text=True, timeout=300, cwd=tmp_path)
-    assert again.returncode == 0 and again.stdout.count("skip (done)") == 4
+    capsys.readouterr()
+    assert evaluate_runs.main(args) == 0
+    assert capsys.readouterr().out.count("skip (done)") == 4
 
 
 ABLATIONS = sorted(p.stem for p in (CONF / "ablation").glob("*.yaml"))

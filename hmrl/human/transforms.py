@@ -294,6 +294,14 @@ class HMCDMPolicy(TensorDictModuleBase):
         self.in_keys = list(getattr(machine, "in_keys", ["observation"]))
         self.out_keys = [fusion.action_key, fusion.machine_action_key, human.human_action_key,
                          human.human_active_key, human.choice_key, fusion.w_m_key]
+        # what it writes (unbatched), so that a collector need not dry-run it to find out
+        act = fusion._action_spec(1)[0]
+        self.spec = Composite({
+            fusion.action_key: act.clone(), fusion.machine_action_key: act.clone(),
+            human.human_action_key: act.clone(),
+            human.human_active_key: Categorical(2, shape=(1,), dtype=torch.bool),
+            human.choice_key: Unbounded(shape=(1,), dtype=torch.int64),
+            fusion.w_m_key: Unbounded(shape=(1,))})
 
     def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
         if self.machine is not None:

@@ -12,7 +12,7 @@ from collections.abc import Callable
 import torch
 from tensordict import TensorDictBase
 from tensordict.nn import TensorDictModuleBase
-from torchrl.data import TensorSpec
+from torchrl.data import Composite, TensorSpec
 
 from hmrl.state import ResizingBuffers
 
@@ -36,6 +36,8 @@ class RandomWarmup(TensorDictModuleBase):
         self.in_keys = list(getattr(policy, "in_keys", ["observation"]))
         self.out_keys = list(getattr(policy, "out_keys", [action_key]))
         self.register_buffer("frames_seen", torch.zeros((), dtype=torch.int64))
+        # what it writes, so that a collector does not dry-run it to find out
+        self.spec = Composite({action_key: action_spec.clone()})
 
     @property
     def warming_up(self) -> bool:

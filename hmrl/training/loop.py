@@ -21,7 +21,6 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from tensordict import TensorDict
 from torchrl.collectors import Collector
 
 from hmrl.config import to_dict
@@ -113,23 +112,13 @@ class _Run:
         self.cadence = {"log": Every(tc.log_every_frames), "eval": Every(tc.eval_every_frames),
                         "checkpoint": Every(tc.checkpoint_every_frames)}
         self.window = _Window()
-        self.carrier: TensorDict | None = None  # the env's next input, when resumed
         self.metrics_rows: int | None = None
 
     # ------------------------------------------------------------------ checkpoints
-    def save(self, data, metrics_rows: int) -> None:
-        """Checkpoint after the batch ``data`` (None: before any batch of this process)."""
+    def save(self, collector, metrics_rows: int) -> None:
+        """Checkpoint: every part's ``state_dict`` and the collector's carrier (the env's
+        next input, so the episodes in progress go on after a resume)."""
         cfg, run_dir = self.cfg, self.run_dir
-        n = self.stack.base.num_robots
-        done = torch.zeros(n, dtype=torch.bool) if data is None else \
-            data["next", "done"][:, -1, 0]
-        if data is None:
-            returns = torch.zeros(n, 1) if self.carrier is None else \
-                self.carrier["episode_reward"]
-        else:
-            returns = data["next", "episode_reward"][:, -1] * ~done[:, None]
-        if self.stack.human is not None:  # idempotent: done now, not at the next step
-            self.stack.human.reset_robots(np.flatnonzero(done.numpy()))
         dump = None
         if cfg.train.save_buffer:
             dump = f"buffer_dump_{self.counters['frames']}"
@@ -141,7 +130,7 @@ class _Run:
             "learner": self.learner.state_dict(),
             "policy": self.policy.state_dict(),
             "env": self.stack.state_dict(),
-            "carrier": {"episode_reward": returns.clone()},
+            "carrier": _carrier(collector).clone(),
             "window": copy.deepcopy(vars(self.window)),
             "metrics_rows": metrics_rows,
             "rng": rng_state(),
@@ -152,25 +141,37 @@ class _Run:
                 shutil.rmtree(old, ignore_errors=True)
         save_policy(run_dir, cfg, self.learner.actor, self.counters["frames"])
 
-    def load(self, path: Path) -> None:
+    def load(self, path: Path) -> dict:
+        """Restore what lives outside the collector; returns the checkpoint for
+        :meth:`restore_collector`."""
         state = load_checkpoint(path)
         self.learner.load_state_dict(state["learner"])
-        self.policy.load_state_dict(state["policy"])
-        self.stack.load_state_dict(state["env"])
         self.counters.update(state["counters"])
         for k, c in self.cadence.items():
             c.next = state["cadence"][k]
         vars(self.window).update(state["window"])
-        n = self.stack.base.num_robots
-        self.carrier = TensorDict({"_reset": torch.zeros(n, 1, dtype=torch.bool),
-                                   **state["carrier"]}, batch_size=[n])
         self.metrics_rows = state["metrics_rows"]
-        set_rng_state(state["rng"])
         dump = state.get("buffer")
         if dump and (self.run_dir / dump).exists():
             self.learner.buffer.loads(self.run_dir / dump)
         print(f"resumed {self.run_dir} at frame {self.counters['frames']} "
               f"({self.learner.td3.updates} updates, buffer {len(self.learner.buffer)})")
+        return state
+
+    def restore_collector(self, collector, state: dict) -> None:
+        """After the collector is built (it resets the env): the env's episodes, the policy's
+        state and the carrier as they were at the checkpoint, then the global RNGs."""
+        self.stack.load_state_dict(state["env"])
+        self.policy.load_state_dict(state["policy"])
+        _carrier(collector).update(state["carrier"])
+        set_rng_state(state["rng"])
+
+
+def _carrier(collector):
+    """The env's next input that the collector carries between batches. TorchRL keeps it in a
+    private attribute (its own resume starts new episodes); hmrl saves and restores it so a
+    resumed run continues exactly (tests/test_resume.py fails if TorchRL changes it)."""
+    return collector._carrier
 
 
 def train(cfg: RunConfig, run_dir: str | Path) -> dict:
@@ -188,8 +189,7 @@ def train(cfg: RunConfig, run_dir: str | Path) -> dict:
     torch.manual_seed(cfg.seed)
     np.random.seed(cfg.seed)  # noqa: NPY002 (libraries drawing from the global RNG)
     run = _Run(cfg, run_dir)
-    if cfg.resume:
-        run.load(ckpt_path)
+    state = run.load(ckpt_path) if cfg.resume else None
     (run_dir / "config.json").write_text(json.dumps(to_dict(cfg), indent=2) + "\n")
     tc = cfg.train
     remaining = tc.total_frames - run.counters["frames"]
@@ -200,8 +200,8 @@ def train(cfg: RunConfig, run_dir: str | Path) -> dict:
         run.stack.env, run.policy, frames_per_batch=tc.frames_per_batch,
         total_frames=math.ceil(remaining / tc.frames_per_batch) * tc.frames_per_batch,
         auto_register_policy_transforms=True)
-    if run.carrier is not None:  # continue the episodes in progress (a no-op reset)
-        collector.reset(tensordict=run.carrier)
+    if state is not None:
+        run.restore_collector(collector, state)
     log = MetricsLog(run_dir, cfg.logger.backend, keep_rows=run.metrics_rows)
     bar = _progress_bar(cfg, run.counters["frames"])
     try:
@@ -219,7 +219,6 @@ def _collect_and_learn(run: _Run, collector, log: MetricsLog, bar) -> None:
         run.counters
     t_start = time.perf_counter() - counters["wall_s"]
     t_env = time.perf_counter()
-    data = None
     for data in collector:
         env_time = time.perf_counter() - t_env
         frames = learner.observe(data)
@@ -241,7 +240,7 @@ def _collect_and_learn(run: _Run, collector, log: MetricsLog, bar) -> None:
         out_of_time = tc.max_wall_minutes and counters["wall_s"] > 60 * tc.max_wall_minutes
         enough = tc.max_episodes and counters["episodes"] + window.episodes >= tc.max_episodes
         if run.cadence["checkpoint"].due(counters["frames"]) or out_of_time:
-            run.save(data, log.rows)
+            run.save(collector, log.rows)
         if out_of_time:
             print(f"stopping: wall-clock budget of {tc.max_wall_minutes} min reached")
         if enough:
@@ -251,7 +250,7 @@ def _collect_and_learn(run: _Run, collector, log: MetricsLog, bar) -> None:
         t_env = time.perf_counter()
     if window.frames:
         _log_row(log, window, counters, learner, bar)
-    run.save(data, log.rows)
+    run.save(collector, log.rows)
 
 
 def _log_row(log: MetricsLog, window, counters: dict, learner: Learner, bar) -> None:

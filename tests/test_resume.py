@@ -1,0 +1,92 @@
+"""Exact resume: a run killed (SIGKILL) at random moments and resumed each time ends where an
+uninterrupted run ends: the same frame counter, w_m schedule, metrics rows and final actor."""
+
+import csv
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import torch
+
+from hmrl.experiment import compose
+from hmrl.training import train
+from hmrl.training.checkpoint import load_checkpoint
+
+ROOT = Path(__file__).resolve().parents[1]
+RUN = ["experiment=hmcdm", "train=smoke", "train.total_frames=1200", "model=small",
+       "model.actor_widths=[32,32]", "model.critic_widths=[32,32]", "algo.batch_size=16",
+       "algo.init_random_frames=80", "algo.buffer_size=10000", "train.save_buffer=true",
+       "fusion.schedule=linear", "fusion.decay_frames=1200", "logger.progress_bar=false"]
+#: columns that measure the machine, not the run
+TIMING = {"wall_s", "env_frames_per_s", "updates_per_s"}
+
+
+def _rows(run_dir: Path) -> list[dict]:
+    with open(run_dir / "metrics.csv", newline="") as f:
+        return [{k: v for k, v in r.items() if k not in TIMING} for r in csv.DictReader(f)]
+
+
+def _actor(run_dir: Path) -> dict:
+    return torch.load(run_dir / "actor.pt", weights_only=False)["actor"]
+
+
+def _start(run_dir: Path, resume: bool) -> subprocess.Popen:
+    code = "import sys; from hmrl.cli import train_main; sys.argv[0] = 'hmrl-train'; train_main()"
+    args = [*RUN, f"hydra.run.dir={run_dir}", f"resume={str(resume).lower()}"]
+    return subprocess.Popen([sys.executable, "-c", code, *args], cwd=ROOT,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+
+
+def test_sigkill_at_random_moments_then_resume_continues_exactly(tmp_path):
+    reference = tmp_path / "uninterrupted"
+    train(compose(RUN), reference)
+
+    run_dir = tmp_path / "killed"
+    rng = random.Random(0)
+    ckpt = run_dir / "checkpoints" / "last.pt"
+    frames_at_kill = []
+    for attempt in range(3):
+        proc = _start(run_dir, resume=attempt > 0)
+        before = load_checkpoint(ckpt)["counters"]["frames"] if ckpt.exists() else -1
+        deadline = time.monotonic() + 60
+        while proc.poll() is None and time.monotonic() < deadline:  # wait for progress
+            if ckpt.exists() and load_checkpoint(ckpt)["counters"]["frames"] > before:
+                break
+            time.sleep(0.05)
+        time.sleep(rng.uniform(0.0, 0.4))  # then kill at a random moment
+        if proc.poll() is None:
+            os.kill(proc.pid, signal.SIGKILL)
+        proc.wait(30)
+        frames_at_kill.append(load_checkpoint(ckpt)["counters"]["frames"])
+    final = _start(run_dir, resume=True)
+    _, err = final.communicate(timeout=120)
+    assert final.returncode == 0, err[-2000:]
+    print("checkpoint frames at each kill:", frames_at_kill)
+    assert frames_at_kill == sorted(frames_at_kill) and frames_at_kill[-1] < 1200
+
+    ours, theirs = load_checkpoint(ckpt), load_checkpoint(reference / "checkpoints" / "last.pt")
+    assert ours["counters"]["frames"] == theirs["counters"]["frames"] == 1200
+    assert ours["counters"]["episodes"] == theirs["counters"]["episodes"]
+    assert int(ours["policy"]["human.weight.frames"]) == 1200  # the w_m schedule went on
+    assert _rows(run_dir) == _rows(reference)  # neither lost nor duplicated, same values
+    mine, ref = _actor(run_dir), _actor(reference)
+    assert all(torch.equal(mine[k], ref[k]) for k in ref)
+
+
+def test_resume_continues_the_w_m_schedule_and_memmap_buffer(tmp_path):
+    # the two reproduced bugs: w_m restarted from 0 on resume; memmap + resume crashed
+    base = [*RUN, "train.save_buffer=false", "algo.buffer_storage=memmap"]
+    train(compose([*base, "train.total_frames=520"]), tmp_path)
+    train(compose([*base, "train.total_frames=1040", "resume=true"]), tmp_path)
+    rows = list(csv.DictReader(open(tmp_path / "metrics.csv", newline="")))
+    frames = [int(r["frames"]) for r in rows]
+    assert frames == sorted(set(frames))
+    last = rows[-1]
+    assert int(last["frames"]) == 1040
+    # linear 0.5 -> 0.9 over 1200 frames: w_m at ~1000 frames is ~0.83, not ~0.67
+    assert float(last["w_m"]) == pytest.approx(0.5 + 0.4 * 1020 / 1200, abs=0.03)
