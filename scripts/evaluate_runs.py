@@ -15,7 +15,6 @@ Run: ``python scripts/evaluate_runs.py DIR [--env standard trap_field] [--ltp]
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 import traceback
 from pathlib import Path
@@ -45,43 +44,23 @@ def quoted(path: Path) -> str:
     return "'" + str(path).replace("'", "\\'") + "'"
 
 
-CLAIM = ".evaluating"
+CLAIM = ".evaluating.lock"
 
 
-def claim(out: Path) -> bool:
-    """Take ``out`` for this process (a ``.evaluating`` file holding the pid, created
-    atomically), so that two ``evaluate_runs.py`` started side by side never do the same
-    evaluation. A claim whose process has died (an interrupted run) is taken over."""
+def claim(out: Path):
+    """Take ``out`` for this process: an OS file lock (``filelock``) on ``out/.evaluating.lock``,
+    so that two ``evaluate_runs.py`` started side by side never do the same evaluation. The
+    lock dies with its process, so an interrupted run leaves nothing stale behind. Returns the
+    held lock (release it when done) or None when another process holds it."""
+    from filelock import FileLock, Timeout
+
     out.mkdir(parents=True, exist_ok=True)
-    lock = out / CLAIM
-    mine = out / f"{CLAIM}.{os.getpid()}"
-    mine.write_text(str(os.getpid()))  # written in full before it becomes the claim
+    lock = FileLock(out / CLAIM)
     try:
-        for _ in range(2):
-            try:
-                os.link(mine, lock)  # atomic: fails when a claim exists
-                return True
-            except FileExistsError:
-                try:
-                    pid = int(lock.read_text())
-                except (OSError, ValueError):
-                    pid = 0
-                if pid and _alive(pid):
-                    return False
-                lock.unlink(missing_ok=True)  # stale: its process is gone
-        return False
-    finally:
-        mine.unlink()
-
-
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
+        lock.acquire(timeout=0)
+    except Timeout:
+        return None
+    return lock
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -107,7 +86,8 @@ def main(argv: list[str] | None = None) -> int:
         if (out / "summary.json").exists() and not args.force:
             print(f"skip (done): {out}")
             continue
-        if not claim(out):
+        lock = claim(out)
+        if lock is None:
             print(f"skip (another evaluate_runs.py is on it): {out}")
             continue
         overrides = [*overrides, f"eval.epochs={args.epochs}",
@@ -121,7 +101,7 @@ def main(argv: list[str] | None = None) -> int:
             failed.append((out, f"{type(err).__name__}: {err}"))
             traceback.print_exc()
         finally:
-            (out / CLAIM).unlink(missing_ok=True)
+            lock.release()
     for out, why in failed:
         print(f"FAILED {out}: {why}", file=sys.stderr)
     return 1 if failed else 0

@@ -182,17 +182,20 @@ def test_committed_runs_are_what_their_experiment_config_trains(run):
 
 
 def test_evaluate_runs_claims_each_evaluation_for_one_process(tmp_path):
-    import importlib.util
-    import os
-
-    spec = importlib.util.spec_from_file_location("evaluate_runs",
-                                                  ROOT / "scripts/evaluate_runs.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    mod = _script("evaluate_runs")
     out = tmp_path / "run_seed0" / "eval_standard"
-    assert mod.claim(out) and (out / mod.CLAIM).read_text() == str(os.getpid())
-    assert not mod.claim(out)  # held by a live process (this one)
-    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
-                          capture_output=True, text=True, check=True).stdout.strip()
-    (out / mod.CLAIM).write_text(dead)  # an interrupted evaluation: its process is gone
-    assert mod.claim(out) and (out / mod.CLAIM).read_text() == str(os.getpid())
+    lock = mod.claim(out)
+    assert lock is not None and mod.claim(out) is None  # held: nobody else takes it
+    lock.release()
+    # another process holds it; once that process dies (killed mid-evaluation), it is free
+    code = ("import sys, time, filelock; held = filelock.FileLock(sys.argv[1]); held.acquire(); "
+            "print('held', flush=True); time.sleep(60)")
+    holder = subprocess.Popen([sys.executable, "-c", code, str(out / mod.CLAIM)],
+                              stdout=subprocess.PIPE, text=True)
+    assert holder.stdout.readline().strip() == "held"
+    assert mod.claim(out) is None
+    holder.kill()
+    holder.wait(10)
+    lock = mod.claim(out)
+    assert lock is not None
+    lock.release()
