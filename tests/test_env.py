@@ -223,3 +223,22 @@ def test_config_dataclasses_validate_directly():
         RobotConfig(v_max=0.0)
     with pytest.raises(ValueError):
         LidarConfig(num_sectors=7)
+
+
+def test_a_device_other_than_the_cpu_is_refused_by_name():
+    # the env simulates on the CPU; it used to label CPU tensors with the requested device
+    with pytest.raises(ValueError, match="CPU"):
+        LidarNavEnv(1, device="cuda")
+    with pytest.raises(ValueError, match="num_robots"):
+        LidarNavEnv(True)
+
+
+def test_importing_hmrl_and_its_reporting_is_cheap():
+    import subprocess
+    import sys
+
+    code = ("import sys, hmrl, hmrl.reporting; "
+            "print(sorted(m for m in ('torch', 'torchrl', 'pybullet') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == "[]"
