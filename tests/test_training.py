@@ -1,5 +1,6 @@
 import csv
 import json
+import sys
 from pathlib import Path
 
 import pytest
@@ -131,7 +132,6 @@ def test_human_only_evaluation_uses_the_operator():
 
 def test_console_scripts_train_and_evaluate(tmp_path):
     import subprocess
-    import sys
 
     bin_dir = Path(sys.executable).parent
     run_dir = tmp_path / "run"
@@ -148,7 +148,15 @@ def test_console_scripts_train_and_evaluate(tmp_path):
     assert out.returncode == 0, out.stderr[-2000:]
     summary = json.loads((tmp_path / "eval" / "summary.json").read_text())
     assert summary["episodes"] == 3
-    bad = subprocess.run([str(bin_dir / "hmrl-train"), "algo.tau=2",
-                          f"hydra.run.dir={tmp_path / 'bad'}"], capture_output=True,
-                         text=True, env=env, timeout=120, cwd=tmp_path)
-    assert bad.returncode != 0 and "algo.tau" in bad.stderr
+
+
+
+def test_an_invalid_config_is_one_line_naming_the_option(tmp_path, monkeypatch):
+    from hmrl.cli import train_main
+
+    monkeypatch.setattr(sys, "argv", ["hmrl-train", "algo.tau=2",
+                                      f"hydra.run.dir={tmp_path / 'bad'}"])
+    with pytest.raises(SystemExit) as exit_info:
+        train_main()
+    message = str(exit_info.value.code)
+    assert "algo.tau" in message and "\n" not in message
