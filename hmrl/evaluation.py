@@ -72,7 +72,23 @@ class EvaluationResult:
             **{key: statistics.fmean(ep[key] for ep in self.episodes)
                for key in ("takeover_rate", "ltp_share", "ltp_human_share", "ltp_presses")
                if self.episodes and key in self.episodes[0]},
+            **self._suite_summary(),
         }
+
+    def _suite_summary(self) -> dict:
+        eps = [ep for ep in self.episodes if "times_trapped" in ep]
+        if not eps:
+            return {}
+        trapped = sum(ep["times_trapped"] for ep in eps)
+        out = {"times_trapped": trapped,
+               "times_trapped_per_100_episodes": 100.0 * trapped / len(eps),
+               "circling_episodes": sum(bool(ep["circling"]) for ep in eps)}
+        spls = [ep["spl"] for ep in eps if ep["spl"] != ""]
+        if spls:
+            out["spl"] = statistics.fmean(spls)
+        times = [ep["time_to_goal"] for ep in eps if ep["time_to_goal"] != ""]
+        out["mean_time_to_goal_s"] = statistics.fmean(times) if times else float("nan")
+        return out
 
     def write(self, out_dir: str | Path) -> Path:
         out = Path(out_dir)
@@ -130,6 +146,10 @@ def evaluate(
     ltp_steps = np.zeros(num_robots, dtype=np.int64)  # an LTP drove
     ltp_human = np.zeros(num_robots, dtype=np.int64)  # a human LTP choice was in force
     ltp_presses = np.zeros(num_robots, dtype=np.int64)
+    trapped = np.zeros(num_robots, dtype=np.int64)  # occurrences (runs of stuck steps)
+    was_stuck = np.zeros(num_robots, dtype=bool)
+    closest = np.full(num_robots, np.inf)  # m to the global goal
+    dt = env_config.robot.dt
     bar = None
     if progress:
         from tqdm import tqdm
@@ -139,13 +159,19 @@ def evaluate(
     with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
         while len(rows) < total:
             index = [s.index for s in base.scenarios]
+            shortest = [s.path_length for s in base.scenarios]
             td = policy(td)
             out, td = env.step_and_maybe_reset(td)
             nxt = out["next"]
             ret += nxt["reward"][:, 0].double().numpy()
             step_xy = (nxt["pose"][:, :2] - out["pose"][:, :2]).double().numpy()
             path += np.hypot(step_xy[:, 0], step_xy[:, 1])
-            stuck |= nxt["info", "stuck"][:, 0].numpy()
+            stuck_now = nxt["info", "stuck"][:, 0].numpy()
+            trapped += stuck_now & ~was_stuck
+            was_stuck = stuck_now.copy()
+            stuck |= stuck_now
+            to_goal = (nxt["goal_xy"] - nxt["pose"][:, :2]).double().numpy()
+            closest = np.minimum(closest, np.hypot(to_goal[:, 0], to_goal[:, 1]))
             steps += 1
             if with_human:
                 active += out["human", "active"][:, 0].numpy()
@@ -162,6 +188,9 @@ def evaluate(
                                "outcome": outcome, "stuck": bool(stuck[i]),
                                "steps": int(steps[i]), "return": round(float(ret[i]), 4),
                                "path_length": round(float(path[i]), 4)}
+                    rows[j].update(_suite_columns(outcome, int(trapped[i]), float(closest[i]),
+                                                  shortest[i], float(path[i]),
+                                                  int(steps[i]) * dt))
                     if with_human:
                         rows[j]["takeover_rate"] = round(float(active[i] / steps[i]), 4)
                     if with_ltp:
@@ -171,7 +200,8 @@ def evaluate(
                     if bar is not None:
                         bar.update(1)
                 ret[i] = path[i] = 0.0
-                stuck[i] = False
+                stuck[i] = was_stuck[i] = False
+                trapped[i], closest[i] = 0, np.inf
                 steps[i] = active[i] = 0
                 ltp_steps[i] = ltp_human[i] = ltp_presses[i] = 0
     if bar is not None:
@@ -179,6 +209,19 @@ def evaluate(
     env.close()
     episodes = [rows[j] for j in range(total)]
     return EvaluationResult(episodes, _epoch_rows(episodes, epochs))
+
+
+def _suite_columns(outcome: str, trapped: int, closest: float, shortest: float | None,
+                   driven: float, duration: float) -> dict:
+    """The benchmark suite's per-episode columns (after the original ones)."""
+    from hmrl.metrics import circling, spl
+
+    return {"times_trapped": trapped, "min_goal_distance": round(closest, 4),
+            "circling": circling(outcome, closest),
+            "shortest_path": "" if shortest is None else round(shortest, 4),
+            "spl": "" if shortest is None else round(spl(outcome == "success", shortest,
+                                                          driven), 4),
+            "time_to_goal": round(duration, 2) if outcome == "success" else ""}
 
 
 def _epoch_rows(episodes: list[dict], epochs: int) -> list[dict]:

@@ -25,7 +25,8 @@ import matplotlib.ticker  # noqa: E402
 
 from hmrl.reporting import ema, read_csv  # noqa: E402
 
-__all__ = ["epoch_metrics", "episode_returns", "seed_success", "training_curves", "trajectory"]
+__all__ = ["epoch_metrics", "episode_returns", "seed_success", "training_curves", "trajectory",
+           "trajectory_grid"]
 
 Folders = str | Path | list[str | Path]
 _THOUSANDS = matplotlib.ticker.FuncFormatter(lambda x, _: f"{x / 1000:g}k" if x else "0")
@@ -193,4 +194,57 @@ def trajectory(arena, poses, goal, out: str | Path, ltps=None, candidates=None,
     if title:
         ax.set_title(title)
     ax.legend(loc="upper right", fontsize=7)
+    return _save(fig, out)
+
+
+def trajectory_grid(cells: dict[tuple[str, str], list[dict]], out: str | Path,
+                    robot_radius: float = 0.2) -> tuple[Path, Path]:
+    """A grid of panels, rows x columns by the keys' two labels (e.g. family x system), each
+    panel one arena with the episodes drawn on it: ``{"arena", "goal", "poses" [T, 3] or None,
+    "outcome"}`` (None poses: the scenario alone, start pose in ``"start"``). The first
+    episode's arena is drawn; paths are coloured by outcome."""
+    import numpy as np
+    from matplotlib.patches import Circle
+
+    from hmrl.render import draw_arena
+
+    rows = list(dict.fromkeys(r for r, _ in cells))
+    cols = list(dict.fromkeys(c for _, c in cells))
+    fig, axes = plt.subplots(len(rows), len(cols), figsize=(2.6 * len(cols), 2.6 * len(rows)),
+                             squeeze=False)
+    colour = {"success": "tab:blue", "collision": "tab:red", "timeout": "tab:orange"}
+    for i, r in enumerate(rows):
+        for j, c in enumerate(cols):
+            ax = axes[i][j]
+            ax.set_xticks([])
+            ax.set_yticks([])
+            episodes = cells.get((r, c), [])
+            if not episodes:
+                ax.axis("off")
+                continue
+            first = episodes[0]
+            draw_arena(ax, first["arena"])
+            for ep in episodes:
+                if ep.get("poses") is not None:
+                    poses = np.asarray(ep["poses"])
+                    ax.plot(poses[:, 0], poses[:, 1], lw=1.0,
+                            color=colour.get(ep.get("outcome"), "tab:gray"))
+                    ax.add_patch(Circle(tuple(poses[-1, :2]), robot_radius, fill=False,
+                                        color=colour.get(ep.get("outcome"), "tab:gray")))
+                    start = poses[0, :2]
+                else:
+                    start = ep["start"][:2]
+                ax.scatter(*start, s=18, color="tab:green", zorder=3)
+                ax.scatter(*ep["goal"], marker="*", s=70, color="tab:red", zorder=3)
+            xmin, ymin, xmax, ymax = first["arena"].bounds
+            pad = 0.3
+            ax.set_xlim(xmin - pad, xmax + pad)
+            ax.set_ylim(ymin - pad, ymax + pad)
+            ax.set_aspect("equal")
+            if i == 0:
+                ax.set_title(c, fontsize=9)
+            if j == 0:
+                ax.set_ylabel(r, fontsize=9)
+    fig.suptitle("start (green), goal (red star); paths: success blue, collision red, "
+                 "timeout orange", fontsize=8)
     return _save(fig, out)

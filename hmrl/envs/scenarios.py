@@ -23,7 +23,17 @@ from typing import Protocol
 import numpy as np
 import yaml
 
+from hmrl.envs.family_config import (
+    ClutterConfig,
+    CulDeSacConfig,
+    MazeConfig,
+    OfficeConfig,
+    RoomsConfig,
+)
 from hmrl.geometry import box_distance, cylinder_distance
+
+#: the benchmark families (generators in hmrl.envs.families)
+SUITE_FAMILIES = ("cul_de_sac", "rooms", "office", "clutter", "maze")
 
 __all__ = [
     "Arena",
@@ -84,6 +94,8 @@ class Scenario:
     start: tuple[float, float, float]
     goal: tuple[float, float]
     index: int | None = None
+    path_length: float | None = None  # shortest collision-free path (m), when planned
+    family: str | None = None
 
 
 class ScenarioSource(Protocol):
@@ -96,9 +108,16 @@ class ScenarioSource(Protocol):
 
 @dataclass(frozen=True)
 class ScenarioConfig:
-    """How scenarios are drawn. ``map_file=None`` selects the procedural arena.
+    """How scenarios are drawn. ``family``: ``procedural`` (the paper's arena, or the map in
+    ``map_file``), one of the benchmark families ``cul_de_sac``, ``rooms``, ``office``,
+    ``clutter``, ``maze`` (parameters in the sub-config of that name, ``difficulty`` in
+    [0, 1]), ``maps`` (every map file in ``maps_dir``) or ``mixed`` (each episode from a family
+    drawn with the weights in ``mix``, e.g. ``{procedural: 1, maze: 2}``).
 
-    Lengths in metres. Clearances are distances from the robot centre to obstacle surfaces.
+    Benchmark families always check that the goal is reachable at ``plan_clearance`` m from
+    obstacles (grid planner) and record the path length; ``check_solvable`` does it for the
+    procedural arena and map files too. Lengths in metres. Clearances are distances from the
+    robot centre to obstacle surfaces.
     """
 
     map_file: str | None = None
@@ -119,8 +138,34 @@ class ScenarioConfig:
     goal_clearance: float = 0.6
     min_start_goal_distance: float = 3.0
     max_tries: int = 200
+    family: str = "procedural"
+    difficulty: float = 0.5
+    check_solvable: bool = False
+    plan_clearance: float = 0.4
+    maps_dir: str | None = None
+    mix: dict[str, float] = field(default_factory=dict)
+    cul_de_sac: CulDeSacConfig = field(default_factory=CulDeSacConfig)
+    rooms: RoomsConfig = field(default_factory=RoomsConfig)
+    office: OfficeConfig = field(default_factory=OfficeConfig)
+    clutter: ClutterConfig = field(default_factory=ClutterConfig)
+    maze: MazeConfig = field(default_factory=MazeConfig)
 
     def __post_init__(self) -> None:
+        families = ("procedural", *SUITE_FAMILIES, "maps", "mixed")
+        if self.family not in families:
+            raise ValueError(f"scenario.family must be one of {families}, got {self.family!r}")
+        if not 0.0 <= self.difficulty <= 1.0:
+            raise ValueError(f"scenario.difficulty must be in [0, 1], got {self.difficulty}")
+        if self.family == "maps" and not self.maps_dir:
+            raise ValueError("scenario.family=maps needs scenario.maps_dir")
+        if self.family == "mixed":
+            unknown = set(self.mix) - {"procedural", *SUITE_FAMILIES}
+            if not self.mix or unknown:
+                raise ValueError("scenario.mix must map families (procedural, "
+                                 f"{', '.join(SUITE_FAMILIES)}) to weights, got {self.mix}")
+        if not self.plan_clearance > 0:
+            raise ValueError(f"scenario.plan_clearance must be > 0 m, got "
+                             f"{self.plan_clearance}")
         positive = ("arena_size", "wall_thickness", "u_trap_width", "u_trap_depth",
                     "l_wall_length", "obstacle_thickness", "obstacle_gap", "max_tries")
         for name in positive:
@@ -339,11 +384,28 @@ class FixedMapSource:
         return Scenario(fm.arena, tuple(start), tuple(goal))
 
 
-def make_scenario_source(config: ScenarioConfig) -> ProceduralArena | FixedMapSource:
-    """The source a config asks for: the procedural arena, or the map in ``config.map_file``."""
-    if config.map_file is None:
-        return ProceduralArena(config)
-    return FixedMapSource(load_map(config.map_file), config)
+def make_scenario_source(config: ScenarioConfig):
+    """The source a config asks for (see :class:`ScenarioConfig`): the procedural arena or the
+    map in ``config.map_file``, a benchmark family, a folder of maps, or a mix."""
+    from hmrl.envs import families
+
+    family = config.family
+    if family == "procedural":
+        source = ProceduralArena(config) if config.map_file is None else \
+            FixedMapSource(load_map(config.map_file), config)
+        if not config.check_solvable:
+            return source
+    elif family in SUITE_FAMILIES:
+        source = families.family_source(family, getattr(config, family), config.difficulty)
+    elif family == "maps":
+        source = families.MapsFolderSource(config.maps_dir, config.start_clearance,
+                                           config.goal_clearance,
+                                           config.min_start_goal_distance)
+    else:  # mixed: each member as its own config would draw it
+        members = {name: make_scenario_source(dataclasses.replace(config, family=name))
+                   for name in config.mix}
+        return families.MixedSource(members, dict(config.mix))
+    return families.SolvableSource(source, family, config.plan_clearance)
 
 
 # --------------------------------------------------------------------------- map files

@@ -17,6 +17,7 @@ import torch
 from tensordict import TensorDictBase
 
 from hmrl.geometry import wrap_angle
+from hmrl.planning import cost_to_go
 
 __all__ = [
     "NullOperator",
@@ -66,44 +67,6 @@ class NullOperator:
         n = machine_action.shape[0]
         return OperatorCommand(torch.zeros(n, 2), torch.zeros(n, dtype=torch.bool),
                                torch.full((n,), -1, dtype=torch.int64))
-
-
-def cost_to_go(free: np.ndarray, goal_cell: tuple[int, int], resolution: float,
-               cell_cost: np.ndarray | None = None) -> np.ndarray:
-    """Shortest 8-connected path cost from every free cell to ``goal_cell``.
-
-    ``free`` is a boolean ``[H, W]`` grid; blocked and unreachable cells get ``inf``. Without
-    ``cell_cost`` the cost is the path length (m); with it (``[H, W]``, >= 1, per metre), a
-    move costs its length times the mean of the two cells' costs. Computed by repeated
-    vectorised relaxation (converges in about one pass per cell of the longest path).
-    """
-    dist = np.full(free.shape, np.inf)
-    if not free[goal_cell]:
-        free = free.copy()
-        free[goal_cell] = True
-    dist[goal_cell] = 0.0
-    steps = [(-1, 0, 1.0), (1, 0, 1.0), (0, -1, 1.0), (0, 1, 1.0),
-             (-1, -1, math.sqrt(2)), (-1, 1, math.sqrt(2)), (1, -1, math.sqrt(2)),
-             (1, 1, math.sqrt(2))]
-    h, w = free.shape
-    weights = []
-    for dr, dc, length in steps:
-        if cell_cost is None:
-            weights.append(length * resolution)
-        else:
-            a = cell_cost[max(0, -dr):h - max(0, dr), max(0, -dc):w - max(0, dc)]
-            b = cell_cost[max(0, dr):h - max(0, -dr), max(0, dc):w - max(0, -dc)]
-            weights.append(length * resolution * 0.5 * (a + b))
-    while True:
-        best = dist.copy()
-        for (dr, dc, _), weight in zip(steps, weights, strict=True):
-            src = dist[max(0, -dr):h - max(0, dr), max(0, -dc):w - max(0, dc)]
-            dst = best[max(0, dr):h - max(0, -dr), max(0, dc):w - max(0, -dc)]
-            np.minimum(dst, src + weight, out=dst)
-        best[~free] = np.inf
-        if np.array_equal(best, dist):
-            return dist
-        dist = best
 
 
 def _nearest_finite(field: np.ndarray, r: int, c: int, k: int) -> tuple[int, int]:

@@ -1,0 +1,94 @@
+"""Grid planning on an arena, as pure numpy functions: clearance rasters, cost-to-go, and the
+shortest collision-free path length of a scenario (for solvability checks and SPL).
+
+Grids cover an arena's ``bounds`` (world frame, m) with square cells of ``resolution`` m; cell
+``(r, c)`` has its centre at ``(xmin + (c + 0.5) res, ymin + (r + 0.5) res)``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["clearance_grid", "cost_to_go", "shortest_path_length", "world_to_cell"]
+
+
+def cost_to_go(free: np.ndarray, goal_cell: tuple[int, int], resolution: float,
+               cell_cost: np.ndarray | None = None) -> np.ndarray:
+    """Shortest 8-connected path cost from every free cell to ``goal_cell``.
+
+    ``free`` is a boolean ``[H, W]`` grid; blocked and unreachable cells get ``inf``. Without
+    ``cell_cost`` the cost is the path length (m); with it (``[H, W]``, >= 1, per metre), a
+    move costs its length times the mean of the two cells' costs. Computed by repeated
+    vectorised relaxation (converges in about one pass per cell of the longest path).
+    """
+    dist = np.full(free.shape, np.inf)
+    if not free[goal_cell]:
+        free = free.copy()
+        free[goal_cell] = True
+    dist[goal_cell] = 0.0
+    steps = [(-1, 0, 1.0), (1, 0, 1.0), (0, -1, 1.0), (0, 1, 1.0),
+             (-1, -1, math.sqrt(2)), (-1, 1, math.sqrt(2)), (1, -1, math.sqrt(2)),
+             (1, 1, math.sqrt(2))]
+    h, w = free.shape
+    weights = []
+    for dr, dc, length in steps:
+        if cell_cost is None:
+            weights.append(length * resolution)
+        else:
+            a = cell_cost[max(0, -dr):h - max(0, dr), max(0, -dc):w - max(0, dc)]
+            b = cell_cost[max(0, dr):h - max(0, -dr), max(0, dc):w - max(0, -dc)]
+            weights.append(length * resolution * 0.5 * (a + b))
+    while True:
+        best = dist.copy()
+        for (dr, dc, _), weight in zip(steps, weights, strict=True):
+            src = dist[max(0, -dr):h - max(0, dr), max(0, -dc):w - max(0, dc)]
+            dst = best[max(0, dr):h - max(0, -dr), max(0, dc):w - max(0, -dc)]
+            np.minimum(dst, src + weight, out=dst)
+        best[~free] = np.inf
+        if np.array_equal(best, dist):
+            return dist
+        dist = best
+
+
+def clearance_grid(arena, resolution: float = 0.1) -> np.ndarray:
+    """Exact distance (m) from every cell centre to the nearest obstacle surface of ``arena``
+    (negative inside an obstacle), ``[H, W]`` over ``arena.bounds``."""
+    xmin, ymin, xmax, ymax = arena.bounds
+    cols = max(1, int(round((xmax - xmin) / resolution)))
+    rows = max(1, int(round((ymax - ymin) / resolution)))
+    xs = xmin + (np.arange(cols) + 0.5) * resolution
+    ys = ymin + (np.arange(rows) + 0.5) * resolution
+    points = np.stack(np.meshgrid(xs, ys), axis=-1)  # [rows, cols, 2]
+    out = np.empty((rows, cols))
+    for r0 in range(0, rows, 32):  # bounded memory for maps of many boxes
+        out[r0:r0 + 32] = arena.clearance(points[r0:r0 + 32])
+    return out
+
+
+def world_to_cell(arena, xy, resolution: float, shape: tuple[int, int]) -> tuple[int, int]:
+    """The grid cell holding the world-frame point ``xy`` (clipped to the grid)."""
+    xmin, ymin = arena.bounds[0], arena.bounds[1]
+    c = int(np.clip((xy[0] - xmin) // resolution, 0, shape[1] - 1))
+    r = int(np.clip((xy[1] - ymin) // resolution, 0, shape[0] - 1))
+    return r, c
+
+
+def shortest_path_length(arena, start, goal, clearance: float, resolution: float = 0.1,
+                         grid: np.ndarray | None = None) -> float:
+    """Length (m) of the shortest 8-connected grid path from ``start`` to ``goal`` (world
+    frame) through cells at least ``clearance`` m from every obstacle (the robot's radius plus
+    a margin), plus the two end segments to the cell centres; ``inf`` when there is none.
+
+    An upper bound of the continuous shortest path by at most ~8 % (8-connected moves) plus a
+    cell. ``grid``: a precomputed :func:`clearance_grid` of the same resolution.
+    """
+    grid = clearance_grid(arena, resolution) if grid is None else grid
+    free = grid >= clearance
+    s = world_to_cell(arena, start, resolution, free.shape)
+    g = world_to_cell(arena, goal, resolution, free.shape)
+    if not (free[s] and free[g]):
+        return math.inf
+    dist = cost_to_go(free, g, resolution)
+    return float(dist[s]) if math.isfinite(dist[s]) else math.inf
