@@ -1,4 +1,5 @@
-"""Console entry points: ``hmrl-train`` and ``hmrl-eval`` (Hydra apps over ``conf/``)."""
+"""Console entry points: ``hmrl-train``, ``hmrl-eval`` and ``hmrl-bench`` (Hydra apps over
+``conf/``)."""
 
 from __future__ import annotations
 
@@ -33,7 +34,7 @@ def _hydra_main(task, config_name: str = "config"):
         sweeping = hydra_cfg.mode == RunMode.MULTIRUN
         try:
             run = run_config(cfg)
-            task(run, out_dir)
+            task(run, out_dir, cfg)
         except Exception as err:
             if not sweeping:
                 if isinstance(err, ConfigError):
@@ -84,13 +85,13 @@ class SweepReport:
     def on_job_end(self, config, job_return, **kwargs) -> None: ...
 
 
-def _train(run, out_dir: Path) -> None:
+def _train(run, out_dir: Path, raw=None) -> None:
     from hmrl.training import train
 
     print(json.dumps(train(run, out_dir)))
 
 
-def _evaluate(run, out_dir: Path) -> None:
+def _evaluate(run, out_dir: Path, raw=None) -> None:
     from hmrl.experiment import evaluate_run
 
     try:
@@ -102,9 +103,26 @@ def _evaluate(run, out_dir: Path) -> None:
     print(json.dumps(summary))
 
 
+def _bench(run, out_dir: Path, raw) -> None:
+    from hydra.core.hydra_config import HydraConfig
+    from omegaconf import OmegaConf
+
+    from hmrl.bench import BenchConfig, run_bench
+    from hmrl.config import from_dict
+
+    bench = from_dict(BenchConfig, OmegaConf.to_container(raw.bench, resolve=True), "bench")
+    run_bench(list(HydraConfig.get().overrides.task), out_dir, bench,
+              progress=run.logger.progress_bar)
+
+
 def train_main() -> None:
     """``hmrl-train [experiment=basic_drl] [key=value ...]``"""
     _hydra_main(_train)()
+
+
+def bench_main() -> None:
+    """``hmrl-bench eval.checkpoint=PATH [experiment=...] [bench.episodes=200]``"""
+    _hydra_main(_bench, "bench")()
 
 
 def eval_main() -> None:

@@ -41,6 +41,7 @@ def run_config(cfg):
 
     plain = OmegaConf.to_container(cfg, resolve=True)
     plain.pop("experiment", None)
+    plain.pop("bench", None)  # hmrl-bench's own section (hmrl.bench.BenchConfig)
     return from_dict(RunConfig, plain)
 
 

@@ -26,7 +26,7 @@ import matplotlib.ticker  # noqa: E402
 from hmrl.reporting import ema, read_csv  # noqa: E402
 
 __all__ = ["epoch_metrics", "episode_returns", "seed_success", "training_curves", "trajectory",
-           "trajectory_grid"]
+           "suite_success", "trajectory_grid"]
 
 Folders = str | Path | list[str | Path]
 _THOUSANDS = matplotlib.ticker.FuncFormatter(lambda x, _: f"{x / 1000:g}k" if x else "0")
@@ -246,5 +246,37 @@ def trajectory_grid(cells: dict[tuple[str, str], list[dict]], out: str | Path,
             if j == 0:
                 ax.set_ylabel(r, fontsize=9)
     fig.suptitle("start (green), goal (red star); paths: success blue, collision red, "
-                 "timeout orange", fontsize=8)
+                 "timeout orange", fontsize=8, y=1.0)
+    fig.tight_layout()
+    return _save(fig, out)
+
+
+def suite_success(rows, out: str | Path) -> tuple[Path, Path]:
+    """Grouped bars: success per family (x) and system (bars), with the rows' 95 % intervals
+    (:class:`~hmrl.reporting.Row`: Wilson over episodes, or Student t over seeds)."""
+    import numpy as np
+
+    families = list(dict.fromkeys(r.arena for r in rows))
+    systems = list(dict.fromkeys(r.label for r in rows))
+    width = 0.8 / max(1, len(systems))
+    fig, ax = plt.subplots(figsize=(max(5.0, 1.2 * len(families) * max(1, len(systems)) / 2
+                                        + 2), 3.6))
+    for k, system in enumerate(systems):
+        xs, means, errs = [], [], [[], []]
+        for i, family in enumerate(families):
+            row = next((r for r in rows if r.arena == family and r.label == system), None)
+            if row is None:
+                continue
+            mean, low, high = (100 * v for v in row.success)
+            xs.append(i + (k - (len(systems) - 1) / 2) * width)
+            means.append(mean)
+            errs[0].append(mean - low)
+            errs[1].append(high - mean)
+        ax.bar(xs, means, width, yerr=np.array(errs), capsize=2, label=system)
+    ax.set_xticks(range(len(families)))
+    ax.set_xticklabels(families, rotation=20)
+    ax.set_ylabel("success % (95 % CI)")
+    ax.set_ylim(0, 105)
+    ax.grid(axis="y", alpha=0.3)
+    ax.legend(fontsize=7, ncol=min(4, len(systems)))
     return _save(fig, out)

@@ -30,6 +30,7 @@ __all__ = [
     "paired_table",
     "read_csv",
     "sign_test",
+    "suite_table",
     "training_table",
     "wilson_interval",
     "write_between_markers",
@@ -177,9 +178,14 @@ def aggregate(records: list[EvalRecord]) -> list[Row]:
             mean, low, high = mean_ci(rates)
             success, ci = (mean, max(0.0, low), min(1.0, high)), "seeds"
         extra = {}
-        for key in ("takeover_rate", "ltp_share", "ltp_human_share", "ltp_presses"):
+        for key in ("takeover_rate", "ltp_share", "ltp_human_share", "ltp_presses",
+                    "timeout_rate", "times_trapped_per_100_episodes", "spl",
+                    "mean_time_to_goal_s"):
             if all(key in r.summary for r in rs):
                 extra[key] = statistics.fmean(r.summary[key] for r in rs)
+        if all("circling_episodes" in r.summary for r in rs):
+            extra["circling_rate"] = statistics.fmean(
+                r.summary["circling_episodes"] / r.summary["episodes"] for r in rs)
         trapped = [_trapped_failed(r) for r in rs]
         rows.append(Row(
             label, arena, len(rs), episodes, success, ci,
@@ -220,6 +226,33 @@ def markdown_table(rows: list[Row], arenas: list[str] | None = None) -> str:
             f"{'' if take is None else f'{100 * take:.1f}'} | "
             f"{'' if human is None else f'{100 * human:.1f}'} | "
             f"{'' if paper is None else f'{paper:.2f}'} |")
+    return "\n".join(lines) + "\n"
+
+
+def suite_table(rows: list[Row]) -> str:
+    """The benchmark suite's table: one line per (family, system), percentages with 95 %
+    intervals (Wilson over episodes for one seed, Student t over seeds otherwise)."""
+    lines = ["| family | system | seeds | episodes | success % [95 % CI] | collision % | "
+             "timeout % | episodes trapped % | times trapped / 100 ep | circling % | SPL | "
+             "time to goal s |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+
+    def pct(key):
+        v = row.extra.get(key)
+        return "" if v is None else f"{100 * v:.1f}"
+
+    def num(key, fmt):
+        v = row.extra.get(key)
+        return "" if v is None or (isinstance(v, float) and math.isnan(v)) else format(v, fmt)
+
+    for row in rows:
+        mean, low, high = (100 * v for v in row.success)
+        lines.append(
+            f"| {row.arena} | {row.label} | {row.seeds} | {row.episodes} | "
+            f"{mean:.1f} [{low:.1f}, {high:.1f}] ({row.ci}) | {100 * row.collision:.1f} | "
+            f"{pct('timeout_rate')} | {100 * row.local_optimum:.1f} | "
+            f"{num('times_trapped_per_100_episodes', '.1f')} | {pct('circling_rate')} | "
+            f"{num('spl', '.3f')} | {num('mean_time_to_goal_s', '.1f')} |")
     return "\n".join(lines) + "\n"
 
 

@@ -46,6 +46,12 @@ scenario:
   goal_clearance: 0.6
   min_start_goal_distance: 3.0
   max_tries: 200
+  family: procedural   # or a benchmark family (conf/env/<family>.yaml), maps, mixed
+  difficulty: 0.5      # benchmark families: 0..1 within each documented range
+  check_solvable: false  # true: re-draw unless a grid planner reaches the goal (families: always)
+  plan_clearance: 0.4  # m from obstacles for that planner (collision at 0.35 m + 0.05 margin)
+  maps_dir: null       # family=maps: a folder of map files
+  mix: {}              # family=mixed: {family: weight}
 local_optimum:         # "stuck": displacement < 0.2 m over 50 consecutive steps
   window: 50
   min_displacement: 0.2
