@@ -59,9 +59,10 @@ def family_overrides(family: str) -> tuple[str, list[str]]:
 
 
 def run_bench(overrides: Sequence[str], out_dir: str | Path, bench: BenchConfig | None = None,
-              progress: bool = False) -> dict:
+              progress: bool = False, quiet: bool = False) -> dict:
     """Evaluate the system of ``overrides`` (``hmrl-eval`` overrides) on every family of
-    ``bench``; write everything under ``out_dir``; return the suite summary."""
+    ``bench``; write everything under ``out_dir``; return the suite summary (``quiet``: print
+    only one line per family)."""
     from hmrl.evaluation import run_episode
     from hmrl.experiment import compose, evaluate_run, load_policy
     from hmrl.plots import suite_success, trajectory_grid
@@ -101,8 +102,9 @@ def run_bench(overrides: Sequence[str], out_dir: str | Path, bench: BenchConfig 
     figures = [*suite_success(rows, out / "suite_success")]
     if cells:
         figures += trajectory_grid(cells, out / "suite_trajectories")
-    print(table)
-    print("figures:", *figures)
+    if not quiet:
+        print(table)
+        print("figures:", *figures)
     return result
 
 

@@ -14,6 +14,11 @@ prints the comparison table (:func:`hmrl.reporting.markdown_table`) and writes
 success box plot and counts) and ``<out>/trajectory.png|svg`` (one HM-DRL episode with its
 LTPs). ``--episodes`` is the total per model (the paper's protocol is ``hmrl-eval
 eval=paper``: 5,000).
+
+Then a quick benchmark suite (``--suite-episodes`` per family, 0 to skip; the full one is
+``hmrl-bench``, docs/benchmark.md): the same four systems on the families
+``--suite-families``, a suite table (:func:`hmrl.reporting.suite_table`) and
+``<out>/suite/suite_success.png``.
 """
 
 from __future__ import annotations
@@ -45,6 +50,10 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--env", default="standard", help="arena preset (conf/env)")
     parser.add_argument("--out", type=Path, default=Path("demo_out"))
+    parser.add_argument("--suite-episodes", type=int, default=20,
+                        help="episodes per benchmark family (0: no suite)")
+    parser.add_argument("--suite-families", nargs="+",
+                        default=["cul_de_sac", "rooms", "office", "clutter", "maze"])
     args = parser.parse_args(argv)
     if args.episodes % args.epochs:
         parser.error(f"--episodes ({args.episodes}) must be a multiple of --epochs "
@@ -69,6 +78,31 @@ def main(argv: list[str] | None = None) -> None:
                              for label in MODELS}, args.out / "epochs")
     trajectory = _trajectory(args)
     print("figures:", *figures, *trajectory)
+    if args.suite_episodes:
+        _suite(args)
+
+
+def _suite(args) -> None:
+    """The four systems on the benchmark families, ``--suite-episodes`` each."""
+    from hmrl.bench import BenchConfig, run_bench
+    from hmrl.plots import suite_success
+    from hmrl.reporting import aggregate, load_evaluations, suite_table
+
+    root = args.out / "suite"
+    bench = BenchConfig(families=tuple(args.suite_families), episodes=args.suite_episodes,
+                        epochs=1, trajectories=0)
+    print(f"\nbenchmark suite, {args.suite_episodes} episodes per family "
+          f"(hmrl-bench for the full one) ...", flush=True)
+    for label, (checkpoint, extra) in MODELS.items():
+        run_bench([*extra, f"eval.checkpoint={checkpoint}", f"seed={args.seed}",
+                   "logger.progress_bar=false"], root / f"{label}_seed{args.seed}",
+                  BenchConfig(**{**bench.__dict__, "label": label}), quiet=True)
+    rows = aggregate(load_evaluations(root))
+    order = list(MODELS)
+    rows.sort(key=lambda r: (args.suite_families.index(r.arena), order.index(r.label)))
+    print()
+    print(suite_table(rows))
+    print("figures:", *suite_success(rows, root / "suite_success"))
 
 
 def _trajectory(args):

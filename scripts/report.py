@@ -8,7 +8,8 @@ With ``--write`` the table replaces the block between ``<!-- report:start -->`` 
 ``<!-- report:end -->`` in that file (``--block NAME`` for ``<!-- NAME:start -->``).
 ``--paired A:B ...`` adds, per arena, a paired comparison of labels A and B on the same
 evaluation episodes (pooled over their common seeds, exact sign test). ``--training`` prints
-the training runs' table instead (frames, updates, episodes, wall time, takeover).
+the training runs' table instead (frames, updates, episodes, wall time, takeover);
+``--suite`` the benchmark suite's columns (docs/benchmark.md).
 
 Run: ``python scripts/report.py [--results docs/results] [--arena standard trap_field]
 [--write docs/results.md]``.
@@ -27,6 +28,7 @@ def main(argv: list[str] | None = None) -> int:
         markdown_table,
         paired_comparison,
         paired_table,
+        suite_table,
         training_table,
         write_between_markers,
     )
@@ -42,6 +44,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--write", default=None, help="markdown file to update")
     parser.add_argument("--block", default="report",
                         help="marker name: <!-- BLOCK:start --> ... <!-- BLOCK:end -->")
+    parser.add_argument("--suite", action="store_true",
+                        help="the benchmark suite's table (times trapped, circling, SPL, ...)")
     parser.add_argument("--training", action="store_true",
                         help="the table of training runs (metrics.csv, summary) instead")
     args = parser.parse_args(argv)
@@ -62,7 +66,13 @@ def main(argv: list[str] | None = None) -> int:
         order = {label: i for i, label in enumerate(args.label)}
         rows = sorted((r for r in rows if r.label in order),
                       key=lambda r: (r.arena, order[r.label]))
-    table = markdown_table(rows, args.arena)
+    if args.suite:
+        rows = [r for r in rows if not args.arena or r.arena in args.arena]
+        if args.arena:  # families in the order asked
+            rows.sort(key=lambda r: args.arena.index(r.arena))
+        table = suite_table(rows)
+    else:
+        table = markdown_table(rows, args.arena)
     pairs = []
     for spec in args.paired:
         a, sep, b = spec.partition(":")

@@ -8,8 +8,12 @@ from hmrl.reporting import read_csv
 def test_demo_compares_the_committed_policies(tmp_path, capsys):
     for label, (checkpoint, _) in MODELS.items():
         assert checkpoint.is_file(), f"the committed {label} policy is missing"
-    main(["--episodes", "4", "--epochs", "2", "--seed", "1", "--out", str(tmp_path)])
+    main(["--episodes", "4", "--epochs", "2", "--seed", "1", "--out", str(tmp_path),
+          "--suite-episodes", "2", "--suite-families", "rooms"])
     out = capsys.readouterr().out
+    suite = [line for line in out.splitlines() if line.startswith("| rooms |")]
+    assert [line.split("|")[2].strip() for line in suite] == list(MODELS)
+    assert (tmp_path / "suite" / "suite_success.png").is_file()
     rows = {line.split("|")[1].strip(): line for line in out.splitlines()
             if line.startswith("| ") and "standard" in line}
     assert list(rows) == ["basic_drl", "hmcdm", "ltp_drl", "hmdrl"]
