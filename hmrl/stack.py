@@ -109,6 +109,10 @@ def build_stack(num_robots: int, env_config=None, seed: int | None = None, *, fu
         stack.ltp = add_ltp(env, ltp)
     if episode_returns:
         env.append_transform(RewardSum())
+    if env_config is not None and env_config.scenario.family == "mixed":
+        from hmrl.envs.transforms import FamilyTag
+
+        env.append_transform(FamilyTag())  # per-family training metrics
     return stack
 
 

@@ -160,3 +160,16 @@ def test_an_invalid_config_is_one_line_naming_the_option(tmp_path, monkeypatch):
         train_main()
     message = str(exit_info.value.code)
     assert "algo.tau" in message and "\n" not in message
+
+
+def test_training_on_the_mixed_suite_logs_success_per_family(tmp_path):
+    train(compose_run(*TINY, "env=mixed", "env.termination.max_steps=30",
+                      "train.log_every_frames=200"), tmp_path)
+    rows = list(csv.DictReader(open(tmp_path / "metrics.csv", newline="")))
+    families = ["clutter", "cul_de_sac", "maze", "office", "procedural", "rooms"]
+    assert [k for k in rows[0] if k.startswith("success_rate/")] == [
+        f"success_rate/{f}" for f in families]
+    logged = {k for r in rows for k, v in r.items() if k.startswith("success_rate/") and v}
+    assert len(logged) >= 3  # 30-step episodes of 4 robots: most families come up
+    values = [float(v) for r in rows for k, v in r.items() if k in logged and v]
+    assert all(0.0 <= v <= 1.0 for v in values)

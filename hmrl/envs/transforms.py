@@ -94,3 +94,37 @@ class LocalOptimumDetector(ResizingBuffers, Transform):
 
     def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
         raise RuntimeError("LocalOptimumDetector is stateful and works only inside an env")
+
+
+#: ``("info", "family")`` codes: the index of a scenario's family in this tuple (-1: unknown)
+FAMILY_CODES = ("procedural", "cul_de_sac", "rooms", "office", "clutter", "maze", "maps")
+
+
+class FamilyTag(Transform):
+    """Writes ``("info", "family")`` [N, 1] (int64, :data:`FAMILY_CODES` index) of the
+    episode each robot is in, from the base env's scenarios, so that training on a mix of
+    families can report per family. Only on a :class:`~hmrl.envs.LidarNavEnv` stack."""
+
+    def __init__(self, out_key: NestedKey = ("info", "family")) -> None:
+        super().__init__(in_keys=[], out_keys=[out_key])
+
+    def _codes(self) -> torch.Tensor:
+        scenarios = self.parent.base_env.scenarios
+        return torch.tensor([[FAMILY_CODES.index(s.family) if s is not None and s.family in
+                              FAMILY_CODES else -1] for s in scenarios], dtype=torch.int64)
+
+    def _reset(self, tensordict, tensordict_reset):
+        tensordict_reset.set(self.out_keys[0], self._codes())
+        return tensordict_reset
+
+    def _step(self, tensordict, next_tensordict):
+        next_tensordict.set(self.out_keys[0], self._codes())  # before any reset: this episode's
+        return next_tensordict
+
+    def transform_observation_spec(self, observation_spec: Composite) -> Composite:
+        from torchrl.data import Unbounded
+
+        shape = (*observation_spec.shape, 1)
+        observation_spec.set(self.out_keys[0], Unbounded(shape=shape, dtype=torch.int64,
+                                                         device=observation_spec.device))
+        return observation_spec

@@ -24,6 +24,7 @@ import torch
 from torchrl.collectors import Collector
 
 from hmrl.config import to_dict
+from hmrl.envs.transforms import FAMILY_CODES
 from hmrl.evaluation import evaluate
 from hmrl.stack import make_stack
 from hmrl.training.checkpoint import load_checkpoint, rng_state, save_checkpoint, set_rng_state
@@ -46,7 +47,8 @@ METRIC_FIELDS = (
 class MetricsLog:
     """``metrics.csv`` (one row per log step) and, optionally, TensorBoard scalars."""
 
-    def __init__(self, run_dir: Path, backend: str, keep_rows: int | None = None) -> None:
+    def __init__(self, run_dir: Path, backend: str, keep_rows: int | None = None,
+                 families: tuple[str, ...] = ()) -> None:
         """``keep_rows``: resume after that many rows (rows written after the checkpoint are
         dropped, so none is lost or duplicated); None: a new file."""
         self.path = run_dir / "metrics.csv"
@@ -55,7 +57,8 @@ class MetricsLog:
             with open(self.path, newline="") as f:
                 kept = list(csv.DictReader(f))[:keep_rows]
         self._file = open(self.path, "w", newline="")
-        self._writer = csv.DictWriter(self._file, fieldnames=METRIC_FIELDS)
+        self.fields = (*METRIC_FIELDS, *(f"success_rate/{f}" for f in families))
+        self._writer = csv.DictWriter(self._file, fieldnames=self.fields)
         self._writer.writeheader()
         self._writer.writerows(kept)
         self._file.flush()
@@ -67,7 +70,7 @@ class MetricsLog:
             self._tb = TensorboardLogger(exp_name="tb", log_dir=str(run_dir))
 
     def write(self, row: dict) -> None:
-        self._writer.writerow({k: row.get(k, "") for k in METRIC_FIELDS})
+        self._writer.writerow({k: row.get(k, "") for k in self.fields})
         self._file.flush()
         self.rows += 1
         if self._tb is not None:
@@ -202,7 +205,9 @@ def train(cfg: RunConfig, run_dir: str | Path) -> dict:
         auto_register_policy_transforms=True)
     if state is not None:
         run.restore_collector(collector, state)
-    log = MetricsLog(run_dir, cfg.logger.backend, keep_rows=run.metrics_rows)
+    scenario = cfg.env.scenario
+    log = MetricsLog(run_dir, cfg.logger.backend, keep_rows=run.metrics_rows,
+                     families=tuple(sorted(scenario.mix)) if scenario.family == "mixed" else ())
     bar = _progress_bar(cfg, run.counters["frames"])
     try:
         _collect_and_learn(run, collector, log, bar)
@@ -257,8 +262,10 @@ def _log_row(log: MetricsLog, window, counters: dict, learner: Learner, bar) -> 
     row = window.flush(counters, learner.td3, float(learner.noise.sigma))
     log.write(row)
     if bar is not None:
+        per_family = {k.split("/")[1][:4]: f"{v:.2f}" for k, v in row.items()
+                      if k.startswith("success_rate/")}
         bar.set_postfix(ret=f"{row['episode_return']:.1f}", succ=f"{row['success_rate']:.2f}",
-                        refresh=False)
+                        **per_family, refresh=False)
 
 
 def _progress_bar(cfg: RunConfig, initial: int):
@@ -314,6 +321,7 @@ class _Window:
         self.episodes = 0
         self.human_steps = self.active_steps = 0
         self.effort = self.w_m_sum = 0.0
+        self.families: dict[str, tuple[int, int]] = {}  # family -> (episodes, successes)
 
     def add_human(self, data) -> None:
         """Takeover rate (share of steps with the human active) and effort (mean stick
@@ -335,6 +343,13 @@ class _Window:
             for k in self.outcomes:
                 self.outcomes[k] += int(data["next", "info", k][done].sum())
             self.episodes += int(done.sum())
+            if ("next", "info", "family") in data.keys(True):  # training on a mix
+                codes = data["next", "info", "family"][done][:, 0].tolist()
+                wins = data["next", "info", "success"][done][:, 0].tolist()
+                for code, win in zip(codes, wins, strict=True):
+                    name = FAMILY_CODES[code] if code >= 0 else "unknown"
+                    n, s = self.families.get(name, (0, 0))
+                    self.families[name] = (n + 1, s + int(win))
 
     def add_update(self, metrics: dict) -> None:
         for k, v in metrics.items():
@@ -368,6 +383,8 @@ class _Window:
             "updates_per_s": self.updates / self.learn_time if self.learn_time else float("nan"),
             "eval_success_rate": self.eval_success,
         }
+        for name, (n, wins) in self.families.items():
+            row[f"success_rate/{name}"] = wins / n
         if self.human_steps:
             row["takeover_rate"] = self.active_steps / self.human_steps
             row["human_effort"] = self.effort / self.human_steps
