@@ -156,7 +156,8 @@ def _subset_differences(committed, composed, path=""):
 
 COMMITTED_RUNS = sorted(p.parent.name for p in (ROOT / "docs/results").glob("*_seed*/config.json")
                         if p.parent.name.rsplit("_seed", 1)[0] in
-                        ("basic_drl_300k", "hmcdm_300k", "model_100ep", "model_500ep"))
+                        ("basic_drl_300k", "hmcdm_300k", "model_100ep", "model_500ep",
+                         "basic_drl_300k_mixed", "hmcdm_300k_mixed"))
 
 
 @pytest.mark.parametrize("run", COMMITTED_RUNS)
