@@ -171,5 +171,6 @@ def test_training_on_the_mixed_suite_logs_success_per_family(tmp_path):
         f"success_rate/{f}" for f in families]
     logged = {k for r in rows for k, v in r.items() if k.startswith("success_rate/") and v}
     assert len(logged) >= 3  # 30-step episodes of 4 robots: most families come up
+    assert "success_rate/procedural" in logged  # the procedural arena is tagged too
     values = [float(v) for r in rows for k, v in r.items() if k in logged and v]
     assert all(0.0 <= v <= 1.0 for v in values)

@@ -401,8 +401,9 @@ def make_scenario_source(config: ScenarioConfig):
         source = families.MapsFolderSource(config.maps_dir, config.start_clearance,
                                            config.goal_clearance,
                                            config.min_start_goal_distance)
-    else:  # mixed: each member as its own config would draw it
-        members = {name: make_scenario_source(dataclasses.replace(config, family=name))
+    else:  # mixed: each member as its own config would draw it, checked and tagged
+        members = {name: make_scenario_source(dataclasses.replace(config, family=name,
+                                                                  check_solvable=True))
                    for name in config.mix}
         return families.MixedSource(members, dict(config.mix))
     return families.SolvableSource(source, family, config.plan_clearance)
