@@ -41,6 +41,8 @@ def main(argv: list[str] | None = None) -> int:
                         help="only runs with these seeds (runs without a seed are kept)")
     parser.add_argument("--paired", nargs="*", default=[], metavar="A:B",
                         help="paired comparisons of two labels on the same episodes")
+    parser.add_argument("--paired-only", action="store_true",
+                        help="print only the --paired table")
     parser.add_argument("--write", default=None, help="markdown file to update")
     parser.add_argument("--block", default="report",
                         help="marker name: <!-- BLOCK:start --> ... <!-- BLOCK:end -->")
@@ -90,7 +92,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"report: --paired {spec}: {err}", file=sys.stderr)
             return 1
     if pairs:
-        table += "\n" + paired_table(pairs)
+        table = paired_table(pairs) if args.paired_only else table + "\n" + paired_table(pairs)
     print(table)
     if args.write:
         write_between_markers(args.write, table, args.block)

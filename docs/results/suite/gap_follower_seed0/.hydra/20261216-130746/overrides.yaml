@@ -1,0 +1,6 @@
+- eval.scripted=gap_follower
+- name=gap_follower
+- bench.families=[cul_de_sac,rooms,office,clutter,maze]
+- bench.trajectories=0
+- logger.progress_bar=false
+- seed=0

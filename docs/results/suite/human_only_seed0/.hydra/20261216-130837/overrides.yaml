@@ -1,0 +1,5 @@
+- experiment=human_only
+- bench.families=[cul_de_sac,rooms,office,clutter,maze]
+- bench.trajectories=0
+- logger.progress_bar=false
+- seed=0
