@@ -18,3 +18,12 @@ hydra:
   sweep:
     dir: multirun/bench/${now:%Y-%m-%d_%H-%M-%S}
     subdir: ${name}${hmrl_suffix:${hydra.job.override_dirname}}_seed${seed}
+  job:
+    config:
+      override_dirname:   # eval.yaml's list plus the bench protocol keys (keep in step)
+        exclude_keys: [seed, experiment, env, logger.progress_bar, hydra.sweep.dir,
+                       eval.out_dir, eval.checkpoint, hydra/launcher, hydra.launcher.n_jobs,
+                       train.torch_threads, ablation, eval.epochs, eval.episodes_per_epoch,
+                       eval.num_robots, name, eval.scripted, bench.episodes, bench.epochs,
+                       bench.families,
+                       bench.trajectories, bench.label]
