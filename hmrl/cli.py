@@ -87,8 +87,18 @@ class SweepReport:
 
 def _train(run, out_dir: Path, raw=None) -> None:
     from hmrl.training import train
+    from hmrl.training.loop import TrainingInterrupted
 
-    print(json.dumps(train(run, out_dir)))
+    try:
+        print(json.dumps(train(run, out_dir)))
+    except TrainingInterrupted as stop:
+        from hydra.core.hydra_config import HydraConfig
+
+        overrides = " ".join(o for o in HydraConfig.get().overrides.task
+                             if not o.startswith("resume="))
+        print(f"hmrl-train: {stop}; continue with: hmrl-train {overrides} "
+              f"hydra.run.dir={out_dir} resume=true", file=sys.stderr)
+        sys.exit(130)
 
 
 def _evaluate(run, out_dir: Path, raw=None) -> None:

@@ -90,3 +90,21 @@ def test_resume_continues_the_w_m_schedule_and_memmap_buffer(tmp_path):
     assert int(last["frames"]) == 1040
     # linear 0.5 -> 0.9 over 1200 frames: w_m at ~1000 frames is ~0.83, not ~0.67
     assert float(last["w_m"]) == pytest.approx(0.5 + 0.4 * 1020 / 1200, abs=0.03)
+
+
+def test_sigint_finishes_the_batch_saves_and_says_how_to_resume(tmp_path):
+    run_dir = tmp_path / "run"
+    proc = _start(run_dir, resume=False)
+    ckpt = run_dir / "checkpoints" / "last.pt"
+    deadline = time.monotonic() + 60
+    while not ckpt.exists() and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)  # Ctrl-C
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err[-2000:]
+    message = [line for line in err.splitlines() if line.startswith("hmrl-train:")]
+    assert len(message) == 1 and "resume=true" in message[0] and "Traceback" not in err
+    frames = load_checkpoint(ckpt)["counters"]["frames"]
+    assert 0 < frames < 1200 and f"frame {frames}" in message[0]
+    rows = [int(r["frames"]) for r in _rows(run_dir)]
+    assert rows == sorted(set(rows)) and rows[-1] <= frames

@@ -32,7 +32,7 @@ from hmrl.training.config import RunConfig
 from hmrl.training.exploration import RandomWarmup
 from hmrl.training.learner import Learner
 
-__all__ = ["CHECKPOINT", "save_policy", "train"]
+__all__ = ["CHECKPOINT", "TrainingInterrupted", "save_policy", "train"]
 
 CHECKPOINT = "checkpoints/last.pt"
 
@@ -80,6 +80,44 @@ class MetricsLog:
 
     def close(self) -> None:
         self._file.close()
+
+
+class TrainingInterrupted(Exception):
+    """SIGINT / SIGTERM during training: the batch in progress was finished and checkpointed;
+    ``frames`` is where a ``resume=true`` run continues."""
+
+    def __init__(self, run_dir: Path, frames: int, signal_name: str) -> None:
+        super().__init__(f"{signal_name}: stopped at frame {frames}, checkpoint saved in "
+                         f"{run_dir}")
+        self.run_dir, self.frames, self.signal_name = run_dir, frames, signal_name
+
+
+class _StopOnSignal:
+    """While active, SIGINT and SIGTERM only ask the loop to stop after the current batch."""
+
+    def __init__(self) -> None:
+        self.requested: str | None = None
+        self._previous: dict = {}
+
+    def __enter__(self):
+        import signal
+        import threading
+
+        if threading.current_thread() is threading.main_thread():
+            for sig in (signal.SIGINT, signal.SIGTERM):
+                self._previous[sig] = signal.signal(sig, self._ask)
+        return self
+
+    def _ask(self, signum, frame) -> None:
+        import signal
+
+        self.requested = signal.Signals(signum).name
+
+    def __exit__(self, *exc) -> None:
+        import signal
+
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler)
 
 
 @dataclass
@@ -210,7 +248,8 @@ def train(cfg: RunConfig, run_dir: str | Path) -> dict:
                      families=tuple(sorted(scenario.mix)) if scenario.family == "mixed" else ())
     bar = _progress_bar(cfg, run.counters["frames"])
     try:
-        _collect_and_learn(run, collector, log, bar)
+        with _StopOnSignal() as stop:
+            _collect_and_learn(run, collector, log, bar, stop)
     finally:
         collector.shutdown()
         log.close()
@@ -219,7 +258,7 @@ def train(cfg: RunConfig, run_dir: str | Path) -> dict:
     return _finish(cfg, run_dir, run)
 
 
-def _collect_and_learn(run: _Run, collector, log: MetricsLog, bar) -> None:
+def _collect_and_learn(run: _Run, collector, log: MetricsLog, bar, stop=None) -> None:
     cfg, tc, learner, window, counters = run.cfg, run.cfg.train, run.learner, run.window, \
         run.counters
     t_start = time.perf_counter() - counters["wall_s"]
@@ -252,6 +291,9 @@ def _collect_and_learn(run: _Run, collector, log: MetricsLog, bar) -> None:
             print(f"stopping: {tc.max_episodes} episodes reached")
         if out_of_time or enough:
             break
+        if stop is not None and stop.requested:
+            run.save(collector, log.rows)  # this batch is complete: nothing is lost
+            raise TrainingInterrupted(run.run_dir, counters["frames"], stop.requested)
         t_env = time.perf_counter()
     if window.frames:
         _log_row(log, window, counters, learner, bar)
