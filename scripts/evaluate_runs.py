@@ -4,7 +4,8 @@ evaluation scenarios, and optionally the LTP variants on top of the H-MCDM runs.
 For each ``<run>/actor.pt`` and each ``--env`` arena it writes ``<run>/eval_<arena>/`` (the
 ``hmrl-eval`` outputs); with ``--ltp``, runs whose folder name starts with ``hmcdm`` are also
 evaluated as ``ltp_drl_on_<run>/`` and ``hmdrl_on_<run>/``. Finished evaluations are skipped
-(rerun the command after an interruption; ``--force`` redoes them); several copies of the
+when their recorded protocol (epochs, episodes, noise seed) is the one asked for (rerun the
+command after an interruption; ``--force`` redoes them); several copies of the
 command may run side by side (each evaluation is claimed by one). A failing evaluation is
 reported at the end and the others still run. Then ``python scripts/report.py --results DIR``.
 
@@ -63,6 +64,19 @@ def claim(out: Path):
     return lock
 
 
+def same_protocol(out: Path, epochs: int, episodes: int, seed: int) -> bool:
+    """Whether the finished evaluation in ``out`` used this protocol (its eval_config.json:
+    epochs, episodes per epoch, env noise seed)."""
+    import json
+
+    try:
+        record = json.loads((out / "eval_config.json").read_text())
+        return (record["eval"]["epochs"], record["eval"]["episodes_per_epoch"],
+                record["seed"]) == (epochs, episodes, seed)
+    except (OSError, ValueError, KeyError):
+        return False
+
+
 def main(argv: list[str] | None = None) -> int:
     from hmrl.experiment import compose, evaluate_run
 
@@ -84,8 +98,10 @@ def main(argv: list[str] | None = None) -> int:
     failed = []
     for out, overrides in todo:
         if (out / "summary.json").exists() and not args.force:
-            print(f"skip (done): {out}")
-            continue
+            if same_protocol(out, args.epochs, args.episodes, args.seed):
+                print(f"skip (done): {out}")
+                continue
+            print(f"redo (done with another protocol): {out}")
         lock = claim(out)
         if lock is None:
             print(f"skip (another evaluate_runs.py is on it): {out}")

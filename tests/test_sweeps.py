@@ -91,6 +91,14 @@ def test_evaluate_runs_covers_every_checkpoint_and_resumes(tmp_path, capsys):
     capsys.readouterr()
     assert evaluate_runs.main(args) == 0
     assert capsys.readouterr().out.count("skip (done)") == 4
+    # another protocol is not silently served by the earlier result
+    bigger = [str(tmp_path), "--epochs", "1", "--episodes", "3", "eval.num_robots=2",
+              "env.termination.max_steps=40"]  # the two plain runs, 3 episodes now
+    assert evaluate_runs.main(bigger) == 0
+    assert capsys.readouterr().out.count("redo (done with another protocol)") == 2
+    summary = json.loads((tmp_path / "basic_drl_x_seed1/eval_standard/summary.json")
+                         .read_text())
+    assert summary["episodes"] == 3
 
 
 ABLATIONS = sorted(p.stem for p in (CONF / "ablation").glob("*.yaml"))

@@ -174,3 +174,15 @@ def test_training_on_the_mixed_suite_logs_success_per_family(tmp_path):
     assert "success_rate/procedural" in logged  # the procedural arena is tagged too
     values = [float(v) for r in rows for k, v in r.items() if k in logged and v]
     assert all(0.0 <= v <= 1.0 for v in values)
+
+
+def test_a_run_that_would_never_update_is_refused(tmp_path):
+    with pytest.raises(ConfigError, match="init_random_frames"):
+        train(compose_run("train=smoke"), tmp_path)  # 5000 random frames > 400 frames
+
+
+def test_human_replay_is_a_group_option():
+    cfg = compose_run("human=replay", "human.replay_file=session.jsonl")
+    assert cfg.human.operator == "replay" and cfg.human.replay_file == "session.jsonl"
+    with pytest.raises(ConfigError, match="replay_file"):
+        compose_run("human=replay")

@@ -225,6 +225,13 @@ def train(cfg: RunConfig, run_dir: str | Path) -> dict:
                               "continue it, or choose another run directory")
     if cfg.resume and not ckpt_path.exists():
         raise FileNotFoundError(f"resume=true but there is no checkpoint at {ckpt_path}")
+    if cfg.train.total_frames <= cfg.algo.init_random_frames:
+        from hmrl.config import ConfigError
+
+        raise ConfigError(
+            f"algo.init_random_frames ({cfg.algo.init_random_frames}) >= train.total_frames "
+            f"({cfg.train.total_frames}): the run would make no gradient update; lower "
+            "algo.init_random_frames (e.g. train=smoke algo.init_random_frames=200)")
     run_dir.mkdir(parents=True, exist_ok=True)
     torch.set_num_threads(cfg.train.torch_threads)
     torch.manual_seed(cfg.seed)
