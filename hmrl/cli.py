@@ -37,8 +37,7 @@ def _hydra_main(task, config_name: str = "config"):
             task(run, out_dir, cfg)
         except Exception as err:
             if not sweeping:
-                if isinstance(err, ConfigError):
-                    sys.exit(f"hmrl: invalid config: {err}")
+                _user_error(err, ConfigError)
                 raise
             # a sweep keeps going: the other jobs' results stay, this job says why it failed
             import traceback
@@ -54,6 +53,26 @@ def _hydra_main(task, config_name: str = "config"):
 
 
 FAILED = "FAILED.txt"
+
+
+def _user_error(err: Exception, config_error: type) -> None:
+    """A mistake in what the user asked for (config, missing or existing files, a bad map,
+    an impossible scenario): one line on stderr and exit code 2, unless HYDRA_FULL_ERROR=1
+    asks for the traceback. Anything else is a bug and keeps its traceback."""
+    import os
+
+    from hmrl.envs import MapError, ScenarioError
+
+    if os.environ.get("HYDRA_FULL_ERROR") == "1":
+        return
+    if isinstance(err, config_error):
+        message = f"invalid config: {err}"
+    elif isinstance(err, (FileNotFoundError, FileExistsError, MapError, ScenarioError)):
+        message = str(err)
+    else:
+        return
+    print(f"hmrl: {message} (HYDRA_FULL_ERROR=1 shows the traceback)", file=sys.stderr)
+    sys.exit(2)
 
 
 class SweepReport:
@@ -108,7 +127,8 @@ def _evaluate(run, out_dir: Path, raw=None) -> None:
         summary = evaluate_run(run, out_dir)
     except ValueError as err:
         if "eval.checkpoint" in str(err):
-            sys.exit(f"hmrl-eval: {err}")
+            print(f"hmrl-eval: {err}", file=sys.stderr)
+            sys.exit(2)
         raise
     print(json.dumps(summary))
 

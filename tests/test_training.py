@@ -74,6 +74,8 @@ def test_every_group_option_composes(group):
         extra = ["human=expert"] if group == "fusion" and option != "none" else []
         if group == "human" and option == "ltp_guide":
             extra = ["ltp=paper"]
+        if group == "human" and option == "replay":
+            extra = ["human.replay_file=session.jsonl"]
         compose_run(f"{group}={option}", *extra)
 
 
@@ -151,15 +153,35 @@ def test_console_scripts_train_and_evaluate(tmp_path):
 
 
 
-def test_an_invalid_config_is_one_line_naming_the_option(tmp_path, monkeypatch):
+def test_an_invalid_config_is_one_line_naming_the_option(tmp_path, monkeypatch, capsys):
     from hmrl.cli import train_main
 
     monkeypatch.setattr(sys, "argv", ["hmrl-train", "algo.tau=2",
                                       f"hydra.run.dir={tmp_path / 'bad'}"])
     with pytest.raises(SystemExit) as exit_info:
         train_main()
-    message = str(exit_info.value.code)
+    assert exit_info.value.code == 2
+    message = capsys.readouterr().err.strip()
     assert "algo.tau" in message and "\n" not in message
+
+
+def test_runtime_user_errors_are_one_line_with_exit_code_2(tmp_path, monkeypatch, capsys):
+    from hmrl.cli import eval_main, train_main
+
+    monkeypatch.delenv("HYDRA_FULL_ERROR", raising=False)
+    cases = [
+        (train_main, ["resume=true", f"hydra.run.dir={tmp_path / 'none'}"], "no checkpoint"),
+        (eval_main, [f"eval.checkpoint={tmp_path / 'missing.pt'}",
+                     f"hydra.run.dir={tmp_path / 'e'}"], "no policy file"),
+        (eval_main, ["env.scenario.map_file=/nonexistent/map.yaml", "eval.scripted=gap_follower",
+                     f"hydra.run.dir={tmp_path / 'm'}"], "map file not found"),
+    ]
+    for main, argv, expected in cases:
+        monkeypatch.setattr(sys, "argv", ["hmrl", *argv])
+        with pytest.raises(SystemExit) as exit_info:
+            main()
+        err = capsys.readouterr().err.strip().splitlines()
+        assert exit_info.value.code == 2 and len(err) == 1 and expected in err[0], err
 
 
 def test_training_on_the_mixed_suite_logs_success_per_family(tmp_path):
