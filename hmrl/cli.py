@@ -24,7 +24,11 @@ def _hydra_main(task, config_name: str = "config"):
 
     @hydra.main(version_base="1.3", config_path=conf_dir(), config_name=config_name)
     def _main(cfg) -> None:
+        import logging
+
         from hydra.core.hydra_config import HydraConfig
+
+        logging.getLogger("torchrl").setLevel(logging.WARNING)  # its INFO lines: noise here
         from hydra.types import RunMode
 
         from hmrl.config import ConfigError
