@@ -1,5 +1,6 @@
 # @package _global_
-# The paper's Human strategy: evaluate with eval.policy=none (the operator drives alone).
+# The paper's Human strategy: the operator drives alone (hmrl-eval experiment=human_only; no
+# checkpoint: there is no machine policy).
 defaults:
   - override /fusion: human_only
   - override /human: expert
