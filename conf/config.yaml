@@ -13,6 +13,7 @@ defaults:
   - ltp: none
   - experiment: basic_drl
   - override hydra/launcher: local
+  - override hydra/job_logging: stdout   # no empty hmrl.log per run
 
 name: ???            # set by the experiment
 seed: 0
