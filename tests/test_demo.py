@@ -9,11 +9,8 @@ def test_demo_compares_the_committed_policies(tmp_path, capsys):
     for label, (checkpoint, _) in MODELS.items():
         assert checkpoint.is_file(), f"the committed {label} policy is missing"
     main(["--episodes", "4", "--epochs", "2", "--seed", "1", "--out", str(tmp_path),
-          "--suite-episodes", "2", "--suite-families", "rooms"])
+          "--suite-episodes", "0"])  # the suite part: the next test
     out = capsys.readouterr().out
-    suite = [line for line in out.splitlines() if line.startswith("| rooms |")]
-    assert [line.split("|")[2].strip() for line in suite] == list(MODELS)
-    assert (tmp_path / "suite" / "suite_success.png").is_file()
     rows = {line.split("|")[1].strip(): line for line in out.splitlines()
             if line.startswith("| ") and "standard" in line}
     assert list(rows) == ["basic_drl", "hmcdm", "ltp_drl", "hmdrl"]
@@ -31,3 +28,17 @@ def test_demo_compares_the_committed_policies(tmp_path, capsys):
                                ((148, 103, 189), 10)):
         close = (np.abs(rgb.astype(int) - colour).sum(-1) < 12).sum()
         assert close >= min_pixels, (colour, close)
+
+
+def test_demo_suite_table(tmp_path, capsys, monkeypatch):
+    import argparse
+
+    from hmrl import demo
+
+    monkeypatch.setattr(demo, "MODELS", {k: demo.MODELS[k] for k in ("basic_drl", "ltp_drl")})
+    demo._suite(argparse.Namespace(out=tmp_path, seed=0, suite_episodes=2,
+                                   suite_families=["rooms"]))
+    suite = [line for line in capsys.readouterr().out.splitlines()
+             if line.startswith("| rooms |")]
+    assert [line.split("|")[2].strip() for line in suite] == ["basic_drl", "ltp_drl"]
+    assert (tmp_path / "suite" / "suite_success.png").is_file()

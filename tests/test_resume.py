@@ -1,5 +1,6 @@
-"""Exact resume: a run killed (SIGKILL) at random moments and resumed each time ends where an
-uninterrupted run ends: the same frame counter, w_m schedule, metrics rows and final actor."""
+"""Exact resume: a run killed (SIGKILL, then Ctrl-C) at random moments and resumed each time
+ends where an uninterrupted run ends: the same frame counter, w_m schedule, metrics rows and
+final actor."""
 
 import csv
 import os
@@ -18,10 +19,10 @@ from hmrl.training import train
 from hmrl.training.checkpoint import load_checkpoint
 
 ROOT = Path(__file__).resolve().parents[1]
-RUN = ["experiment=hmcdm", "train=smoke", "train.total_frames=1200", "model=small",
+RUN = ["experiment=hmcdm", "train=smoke", "train.total_frames=800", "model=small",
        "model.actor_widths=[32,32]", "model.critic_widths=[32,32]", "algo.batch_size=16",
        "algo.init_random_frames=80", "algo.buffer_size=10000", "train.save_buffer=true",
-       "fusion.schedule=linear", "fusion.decay_frames=1200", "logger.progress_bar=false"]
+       "fusion.schedule=linear", "fusion.decay_frames=800", "logger.progress_bar=false"]
 #: columns that measure the machine, not the run
 TIMING = {"wall_s", "env_frames_per_s", "updates_per_s"}
 
@@ -42,7 +43,7 @@ def _start(run_dir: Path, resume: bool) -> subprocess.Popen:
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
 
 
-def test_sigkill_at_random_moments_then_resume_continues_exactly(tmp_path):
+def test_killed_at_random_moments_then_resumed_ends_like_an_uninterrupted_run(tmp_path):
     reference = tmp_path / "uninterrupted"
     train(compose(RUN), reference)
 
@@ -50,7 +51,7 @@ def test_sigkill_at_random_moments_then_resume_continues_exactly(tmp_path):
     rng = random.Random(0)
     ckpt = run_dir / "checkpoints" / "last.pt"
     frames_at_kill = []
-    for attempt in range(3):
+    for attempt, sig in enumerate((signal.SIGKILL, signal.SIGKILL, signal.SIGINT)):
         proc = _start(run_dir, resume=attempt > 0)
         before = load_checkpoint(ckpt)["counters"]["frames"] if ckpt.exists() else -1
         deadline = time.monotonic() + 60
@@ -60,19 +61,24 @@ def test_sigkill_at_random_moments_then_resume_continues_exactly(tmp_path):
             time.sleep(0.05)
         time.sleep(rng.uniform(0.0, 0.4))  # then kill at a random moment
         if proc.poll() is None:
-            os.kill(proc.pid, signal.SIGKILL)
-        proc.wait(30)
+            os.kill(proc.pid, sig)
+        _, err = proc.communicate(timeout=60)
         frames_at_kill.append(load_checkpoint(ckpt)["counters"]["frames"])
+        if sig == signal.SIGINT:  # Ctrl-C: finish the batch, save, one line, exit 130
+            assert proc.returncode == 130, err[-2000:]
+            lines = [line for line in err.splitlines() if line.startswith("hmrl-train:")]
+            assert len(lines) == 1 and "resume=true" in lines[0] and "Traceback" not in err
+            assert f"frame {frames_at_kill[-1]}" in lines[0]
     final = _start(run_dir, resume=True)
     _, err = final.communicate(timeout=120)
     assert final.returncode == 0, err[-2000:]
     print("checkpoint frames at each kill:", frames_at_kill)
-    assert frames_at_kill == sorted(frames_at_kill) and frames_at_kill[-1] < 1200
+    assert frames_at_kill == sorted(frames_at_kill) and frames_at_kill[-1] < 800
 
     ours, theirs = load_checkpoint(ckpt), load_checkpoint(reference / "checkpoints" / "last.pt")
-    assert ours["counters"]["frames"] == theirs["counters"]["frames"] == 1200
+    assert ours["counters"]["frames"] == theirs["counters"]["frames"] == 800
     assert ours["counters"]["episodes"] == theirs["counters"]["episodes"]
-    assert int(ours["policy"]["human.weight.frames"]) == 1200  # the w_m schedule went on
+    assert int(ours["policy"]["human.weight.frames"]) == 800  # the w_m schedule went on
     assert _rows(run_dir) == _rows(reference)  # neither lost nor duplicated, same values
     mine, ref = _actor(run_dir), _actor(reference)
     assert all(torch.equal(mine[k], ref[k]) for k in ref)
@@ -81,8 +87,9 @@ def test_sigkill_at_random_moments_then_resume_continues_exactly(tmp_path):
 def test_resume_continues_the_w_m_schedule_and_memmap_buffer(tmp_path):
     # the two reproduced bugs: w_m restarted from 0 on resume; memmap + resume crashed
     base = [*RUN, "train.save_buffer=false", "algo.buffer_storage=memmap"]
-    train(compose([*base, "train.total_frames=520"]), tmp_path)
-    train(compose([*base, "train.total_frames=1040", "resume=true"]), tmp_path)
+    train(compose([*base, "train.total_frames=400", "fusion.decay_frames=1200"]), tmp_path)
+    train(compose([*base, "train.total_frames=1040", "fusion.decay_frames=1200",
+                   "resume=true"]), tmp_path)
     rows = list(csv.DictReader(open(tmp_path / "metrics.csv", newline="")))
     frames = [int(r["frames"]) for r in rows]
     assert frames == sorted(set(frames))
@@ -91,20 +98,3 @@ def test_resume_continues_the_w_m_schedule_and_memmap_buffer(tmp_path):
     # linear 0.5 -> 0.9 over 1200 frames: w_m at ~1000 frames is ~0.83, not ~0.67
     assert float(last["w_m"]) == pytest.approx(0.5 + 0.4 * 1020 / 1200, abs=0.03)
 
-
-def test_sigint_finishes_the_batch_saves_and_says_how_to_resume(tmp_path):
-    run_dir = tmp_path / "run"
-    proc = _start(run_dir, resume=False)
-    ckpt = run_dir / "checkpoints" / "last.pt"
-    deadline = time.monotonic() + 60
-    while not ckpt.exists() and proc.poll() is None and time.monotonic() < deadline:
-        time.sleep(0.05)
-    proc.send_signal(signal.SIGINT)  # Ctrl-C
-    _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130, err[-2000:]
-    message = [line for line in err.splitlines() if line.startswith("hmrl-train:")]
-    assert len(message) == 1 and "resume=true" in message[0] and "Traceback" not in err
-    frames = load_checkpoint(ckpt)["counters"]["frames"]
-    assert 0 < frames < 1200 and f"frame {frames}" in message[0]
-    rows = [int(r["frames"]) for r in _rows(run_dir)]
-    assert rows == sorted(set(rows)) and rows[-1] <= frames

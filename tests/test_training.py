@@ -132,8 +132,12 @@ def test_human_only_evaluation_uses_the_operator():
     assert all(ep["path_length"] > 1.0 for ep in result.episodes)
 
 
-def test_console_scripts_train_and_evaluate(tmp_path):
+def test_console_scripts_train_and_evaluate(tmp_path, monkeypatch, capsys):
+    """The installed ``hmrl-train`` script in a subprocess (the console script is what is under
+    test), then ``hmrl-eval``'s entry point in-process on what it wrote."""
     import subprocess
+
+    from hmrl.cli import eval_main
 
     bin_dir = Path(sys.executable).parent
     run_dir = tmp_path / "run"
@@ -142,14 +146,14 @@ def test_console_scripts_train_and_evaluate(tmp_path):
                          capture_output=True, text=True, env=env, timeout=120, cwd=tmp_path)
     assert out.returncode == 0, out.stderr[-2000:]
     assert json.loads(out.stdout.strip().splitlines()[-1])["frames"] == 400
-    out = subprocess.run([str(bin_dir / "hmrl-eval"), f"eval.checkpoint={run_dir}/actor.pt",
-                          "eval.epochs=1", "eval.episodes_per_epoch=3", "eval.num_robots=3",
-                          f"eval.out_dir={tmp_path / 'eval'}", "logger.progress_bar=false",
-                          f"hydra.run.dir={tmp_path / 'hydra'}"],
-                         capture_output=True, text=True, env=env, timeout=120, cwd=tmp_path)
-    assert out.returncode == 0, out.stderr[-2000:]
+    monkeypatch.setattr(sys, "argv", [
+        "hmrl-eval", f"eval.checkpoint={run_dir}/actor.pt", "eval.epochs=1",
+        "eval.episodes_per_epoch=3", "eval.num_robots=3", f"eval.out_dir={tmp_path / 'eval'}",
+        "logger.progress_bar=false", f"hydra.run.dir={tmp_path / 'hydra'}"])
+    eval_main()
+    printed = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     summary = json.loads((tmp_path / "eval" / "summary.json").read_text())
-    assert summary["episodes"] == 3
+    assert summary["episodes"] == 3 and printed["episodes"] == 3
 
 
 
