@@ -259,8 +259,7 @@ def suite_success(rows, out: str | Path) -> tuple[Path, Path]:
     families = list(dict.fromkeys(r.arena for r in rows))
     systems = list(dict.fromkeys(r.label for r in rows))
     width = 0.8 / max(1, len(systems))
-    fig, ax = plt.subplots(figsize=(max(5.0, 1.2 * len(families) * max(1, len(systems)) / 2
-                                        + 2), 3.6))
+    fig, ax = plt.subplots(figsize=(max(5.0, 0.35 * len(families) * len(systems) + 1.5), 3.6))
     for k, system in enumerate(systems):
         xs, means, errs = [], [], [[], []]
         for i, family in enumerate(families):
@@ -278,5 +277,6 @@ def suite_success(rows, out: str | Path) -> tuple[Path, Path]:
     ax.set_ylabel("success % (95 % CI)")
     ax.set_ylim(0, 105)
     ax.grid(axis="y", alpha=0.3)
-    ax.legend(fontsize=7, ncol=min(4, len(systems)))
+    ax.legend(fontsize=7, ncol=min(3, len(systems)), loc="upper center",
+              bbox_to_anchor=(0.5, -0.22), frameon=False)
     return _save(fig, out)
