@@ -1,7 +1,7 @@
 """The main job: the committed policies compared on the standard arena, a table and figures.
 
-``python -m hmrl.demo [--episodes 100] [--epochs 4] [--seed 0] [--env standard]
-[--out demo_out]`` evaluates, on the same evaluation scenarios,
+``python -m hmrl.demo [--episodes 40] [--epochs 4] [--seed 0] [--env standard]
+[--out demo_out] [--suite-episodes 10]`` evaluates, on the same evaluation scenarios,
 
 * **Basic-DRL** — ``docs/results/basic_drl_300k_seed0/actor.pt``;
 * **H-MCDM** — ``docs/results/hmcdm_300k_seed0/actor.pt`` (trained with the simulated operator,
@@ -45,12 +45,12 @@ def main(argv: list[str] | None = None) -> None:
     from hmrl.reporting import aggregate, load_evaluations, markdown_table
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--episodes", type=int, default=100, help="evaluation episodes per model")
+    parser.add_argument("--episodes", type=int, default=40, help="evaluation episodes per model")
     parser.add_argument("--epochs", type=int, default=4)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--env", default="standard", help="arena preset (conf/env)")
     parser.add_argument("--out", type=Path, default=Path("demo_out"))
-    parser.add_argument("--suite-episodes", type=int, default=20,
+    parser.add_argument("--suite-episodes", type=int, default=10,
                         help="episodes per benchmark family (0: no suite)")
     parser.add_argument("--suite-families", nargs="+",
                         default=["cul_de_sac", "rooms", "office", "clutter", "maze"])
