@@ -94,6 +94,16 @@ class SolvableSource:
                             f"{self.clearance} m clearance) in {self.max_tries} draws")
 
 
+@dataclass
+class _FamilySource:
+    """A family's generator: its config and the difficulty (0..1) it draws at; ``sample(rng)``
+    returns an unchecked :class:`Scenario` (:class:`SolvableSource` checks it)."""
+
+    config: object
+    difficulty: float = 0.5
+    static: bool = False
+
+
 def _start_goal_ok(arena: Arena, start, goal, clearance: float) -> bool:
     return bool((arena.clearance(np.array([start[:2], goal[:2]])) >= clearance).all())
 
@@ -123,10 +133,8 @@ def _trap_rows(kind: str, depth: float, width: float, t: float) -> tuple[list, f
 
 
 @dataclass
-class CulDeSacSource:
+class CulDeSacSource(_FamilySource):
     config: CulDeSacConfig
-    difficulty: float = 0.5
-    static: bool = False
 
     def sample(self, rng: np.random.Generator) -> Scenario:
         cfg, half = self.config, self.config.size / 2
@@ -182,10 +190,8 @@ def _wall_with_door(axis: str, at: float, lo: float, hi: float, door: float, wid
 
 
 @dataclass
-class RoomsSource:
+class RoomsSource(_FamilySource):
     config: RoomsConfig
-    difficulty: float = 0.5
-    static: bool = False
 
     def sample(self, rng: np.random.Generator) -> Scenario:
         cfg, half, t = self.config, self.config.size / 2, 0.15
@@ -263,10 +269,8 @@ class RoomsSource:
 # --------------------------------------------------------------------------- office
 
 @dataclass
-class OfficeSource:
+class OfficeSource(_FamilySource):
     config: OfficeConfig
-    difficulty: float = 0.5
-    static: bool = False
 
     def sample(self, rng: np.random.Generator) -> Scenario:
         cfg, t, res = self.config, 0.15, self.config.resolution
@@ -339,10 +343,8 @@ def write_map_server(arena: Arena, yaml_path: str | Path, resolution: float = 0.
 # --------------------------------------------------------------------------- clutter
 
 @dataclass
-class ClutterSource:
+class ClutterSource(_FamilySource):
     config: ClutterConfig
-    difficulty: float = 0.5
-    static: bool = False
 
     def sample(self, rng: np.random.Generator) -> Scenario:
         from hmrl.envs.scenarios import ProceduralArena, ScenarioConfig
@@ -363,10 +365,8 @@ class ClutterSource:
 # --------------------------------------------------------------------------- maze
 
 @dataclass
-class MazeSource:
+class MazeSource(_FamilySource):
     config: MazeConfig
-    difficulty: float = 0.5
-    static: bool = False
 
     def sample(self, rng: np.random.Generator) -> Scenario:
         cfg, t = self.config, 0.15
