@@ -1,0 +1,6 @@
+- eval.checkpoint=docs/results/suite/hmcdm_300k_mixed_seed1/actor.pt
+- name=hmcdm_300k_mixed
+- bench.families=[standard,cul_de_sac,rooms,office,clutter,maze]
+- bench.trajectories=0
+- logger.progress_bar=false
+- seed=0
