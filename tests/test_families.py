@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from hmrl.envs import ScenarioConfig, load_map, make_scenario_source
-from hmrl.envs.families import FAMILIES, MapsFolderSource, write_map_server
+from hmrl.envs.families import SUITE_FAMILIES, MapsFolderSource, write_map_server
 from hmrl.metrics import circling, spl, stuck_flags, times_trapped
 from hmrl.planning import clearance_grid, shortest_path_length
 
@@ -19,7 +19,7 @@ def _draw(family: str, j: int, **kwargs):
     return source.sample(np.random.default_rng([11, j]))
 
 
-@pytest.mark.parametrize("family", FAMILIES)
+@pytest.mark.parametrize("family", SUITE_FAMILIES)
 def test_each_family_is_deterministic_clear_and_solvable(family):
     for j in range(N):
         a, b = _draw(family, j), _draw(family, j)

@@ -43,7 +43,7 @@ from hmrl.envs.scenarios import (
 from hmrl.planning import clearance_grid, cost_to_go, shortest_path_length, world_to_cell
 
 __all__ = [
-    "FAMILIES",
+    "SUITE_FAMILIES",
     "ClutterConfig",
     "CulDeSacConfig",
     "MapsFolderSource",
@@ -55,9 +55,6 @@ __all__ = [
     "family_source",
     "write_map_server",
 ]
-
-#: The procedural families of the suite (``scenario.family``).
-FAMILIES = SUITE_FAMILIES
 
 
 def _pick(rng: np.random.Generator, low: float, high: float, difficulty: float) -> float:

@@ -3,7 +3,6 @@
 from hmrl.human.config import (
     FusionConfig,
     HumanConfig,
-    add_human_transforms,
     make_operator,
     make_weight,
 )
@@ -51,7 +50,6 @@ __all__ = [
     "ReplayOperator",
     "SimulatedOperator",
     "SimulatedOperatorConfig",
-    "add_human_transforms",
     "alert_detector",
     "cost_to_go",
     "executed_action_postproc",

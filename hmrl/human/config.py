@@ -9,7 +9,6 @@ from hmrl.human.operators import NullOperator, SimulatedOperator, SimulatedOpera
 __all__ = [
     "FusionConfig",
     "HumanConfig",
-    "add_human_transforms",
     "make_operator",
     "make_weight",
 ]
@@ -92,16 +91,3 @@ def make_operator(human: HumanConfig, seed: int, full_time: bool = False):
     if human.record_file:
         operator = devices.RecordingOperator(operator, human.record_file)
     return operator
-
-
-def add_human_transforms(env, fusion: FusionConfig, human: HumanConfig, seed: int):
-    """Append the alert, fusion and human-input transforms to a ``TransformedEnv`` (in the
-    order their inverse path needs); returns the shared w_m schedule."""
-    from hmrl.human.transforms import HMCDMFusion, HumanInput, alert_detector
-
-    weight = make_weight(fusion)
-    alone = fusion.mode == "human_only"
-    env.append_transform(alert_detector(fusion.alert_window))
-    env.append_transform(HMCDMFusion(weight, "human_only" if alone else "fuse"))
-    env.append_transform(HumanInput(make_operator(human, seed, full_time=alone), weight))
-    return weight

@@ -6,6 +6,7 @@ from __future__ import annotations
 import torch
 from tensordict import TensorDictBase
 
+from hmrl.human.transforms import HMCDM_KEYS
 from hmrl.training.config import AlgoConfig, ModelConfig
 from hmrl.training.td3 import (
     REPLAY_KEYS,
@@ -20,8 +21,7 @@ __all__ = ["STORED_KEYS", "Learner"]
 
 #: What the buffer keeps: the TD3 transition and, when a human took part, a_m, a_h, the
 #: human's flag and w_m ("action" is always what the env executed).
-STORED_KEYS = (*REPLAY_KEYS, ("machine", "action"), ("human", "action"), ("human", "active"),
-               "w_m")
+STORED_KEYS = (*REPLAY_KEYS, *HMCDM_KEYS)
 
 
 class Learner:
