@@ -4,14 +4,15 @@ update of the same networks, in one process.
 One update = critic step on both critics; every 2nd update also an actor step and a soft
 target update (tau 0.005). Plain variants: default Adam and ``Adam(fused=True)``.
 
-Run: ``python scripts/bench_learner.py [--batch 40 256] [--widths 800 600] [--seconds 5]
-[--threads 2]``.
+Run: ``python scripts/bench_learner.py [--batch 40 128 256] [--widths 800 600] [--rounds 5]
+[--seconds 1] [--threads 2] [--profile]``.
 """
 
 from __future__ import annotations
 
 import argparse
 import copy
+import statistics
 import time
 
 import torch
@@ -74,37 +75,65 @@ class PlainTD3:
                         pt.lerp_(p, 0.005)
 
 
-def rate(update, batches, seconds: float) -> float:
-    for b in batches[:5]:
-        update(b)
-    n, t0 = 0, time.perf_counter()
-    while time.perf_counter() - t0 < seconds:
-        update(batches[n % len(batches)])
-        n += 1
-    return n / (time.perf_counter() - t0)
+def rates(updates: dict, batches, rounds: int, seconds: float) -> dict[str, float]:
+    """Median updates/s of each variant over ``rounds`` interleaved rounds of ``seconds``
+    (the host is noisy: interleaving exposes every variant to the same load)."""
+    for update in updates.values():
+        for b in batches[:5]:
+            update(b)
+    runs: dict[str, list[float]] = {name: [] for name in updates}
+    for _ in range(rounds):
+        for name, update in updates.items():
+            n, t0 = 0, time.perf_counter()
+            while time.perf_counter() - t0 < seconds:
+                update(batches[n % len(batches)])
+                n += 1
+            runs[name].append(n / (time.perf_counter() - t0))
+    return {name: statistics.median(r) for name, r in runs.items()}
+
+
+def profile(td3, batches, updates: int = 300) -> None:
+    """cProfile of hmrl's update, the 15 largest own times."""
+    import cProfile
+    import pstats
+
+    prof = cProfile.Profile()
+    prof.enable()
+    for i in range(updates):
+        td3_update(td3, batches[i % len(batches)], 2)
+    prof.disable()
+    pstats.Stats(prof).sort_stats("tottime").print_stats(15)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--batch", type=int, nargs="+", default=[40, 256])
+    parser.add_argument("--batch", type=int, nargs="+", default=[40, 128, 256])
     parser.add_argument("--widths", type=int, nargs=2, default=[800, 600])
-    parser.add_argument("--seconds", type=float, default=5.0)
+    parser.add_argument("--rounds", type=int, default=5)
+    parser.add_argument("--seconds", type=float, default=1.0, help="per round and variant")
     parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--profile", action="store_true",
+                        help="also print a cProfile of hmrl's update at each batch size")
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     torch.manual_seed(0)
     gen = torch.Generator().manual_seed(0)
     widths = tuple(args.widths)
-    print(f"torch {torch.__version__}, {args.threads} threads, widths {widths}")
+    print(f"torch {torch.__version__}, {args.threads} threads, widths {widths}, "
+          f"median of {args.rounds} interleaved rounds of {args.seconds} s (updates/s)")
     print(f"{'batch':>6} {'plain':>8} {'plain fused':>12} {'hmrl':>8} {'hmrl/fused':>11}")
     for batch in args.batch:
         batches = [random_batch(batch, gen) for _ in range(16)]
-        plain = rate(PlainTD3(widths, fused=False).update, batches, args.seconds)
-        fused = rate(PlainTD3(widths, fused=True).update, batches, args.seconds)
         td3 = make_td3(Bounded(-1.0, 1.0, shape=(2,)), ModelConfig(widths, widths),
                        AlgoConfig(batch_size=batch))
-        ours = rate(lambda b, td3=td3: td3_update(td3, b, 2), batches, args.seconds)
-        print(f"{batch:>6} {plain:>8.1f} {fused:>12.1f} {ours:>8.1f} {ours / fused:>11.2f}")
+        r = rates({"plain": PlainTD3(widths, fused=False).update,
+                   "fused": PlainTD3(widths, fused=True).update,
+                   "hmrl": lambda b, td3=td3: td3_update(td3, b, 2)},
+                  batches, args.rounds, args.seconds)
+        print(f"{batch:>6} {r['plain']:>8.1f} {r['fused']:>12.1f} {r['hmrl']:>8.1f} "
+              f"{r['hmrl'] / r['fused']:>11.2f}", flush=True)
+        if args.profile:
+            profile(td3, batches)
 
 
 if __name__ == "__main__":

@@ -97,3 +97,54 @@ def test_invalid_model_config():
         ModelConfig(critic_mode="frozen")
     with pytest.raises(ValueError, match="critic_widths"):
         ModelConfig(critic_widths=(10,))
+
+
+@pytest.mark.parametrize("mode", ["trainable", "reference_frozen"])
+def test_twin_critic_loss_matches_torchrl_td3loss(mode):
+    """hmrl's batched losses give TorchRL's TD3Loss values and gradients on the same parameters
+    (a terminated transition included: no bootstrap there)."""
+    from torchrl.objectives import TD3Loss, ValueEstimators
+
+    td3 = make_td3(SPEC, ModelConfig((32, 24), (32, 24), mode), AlgoConfig(loss_function="l2"))
+    ref = TD3Loss(td3.actor, td3.critic, action_spec=SPEC, num_qvalue_nets=2,
+                  loss_function="l2")
+    ref.make_value_estimator(ValueEstimators.TD0, gamma=0.99)
+    ref.load_state_dict(td3.loss.state_dict())
+    b = batch(16, seed=3)
+    b["next", "terminated"][:4] = True
+    torch.manual_seed(5)
+    loss, meta = td3.loss.value_loss(b)
+    torch.manual_seed(5)
+    loss_ref, meta_ref = ref.value_loss(b)
+    torch.testing.assert_close(loss, loss_ref)
+    torch.testing.assert_close(meta["target_value"], meta_ref["target_value"])
+    torch.testing.assert_close(meta["pred_value"], meta_ref["pred_value"])
+    grads = torch.autograd.grad(loss, list(td3.loss.qvalue_network_params.values(True, True)),
+                                allow_unused=True)
+    grads_ref = torch.autograd.grad(loss_ref, list(ref.qvalue_network_params.values(True, True)),
+                                    allow_unused=True)
+    for g, g_ref in zip(grads, grads_ref, strict=True):
+        assert (g is None) == (g_ref is None)  # frozen W_Ts, W_Ta, b_Ta: no gradient
+        if g is not None:
+            torch.testing.assert_close(g, g_ref)
+    actor_loss, _ = td3.loss.actor_loss(b)
+    actor_ref, _ = ref.actor_loss(b)
+    torch.testing.assert_close(actor_loss, actor_ref)
+    actor_params = list(td3.loss.actor_network_params.values(True, True))
+    for g, g_ref in zip(torch.autograd.grad(actor_loss, actor_params),
+                        torch.autograd.grad(actor_ref, list(ref.actor_network_params.values(
+                            True, True))), strict=True):
+        torch.testing.assert_close(g, g_ref)
+
+
+def test_batched_tfc_q_value_equals_each_critic():
+    from hmrl.models.networks import tfc_q_value
+
+    critics = [TFCCritic(6, 2, (5, 4)) for _ in range(3)]
+    stacked = {name: torch.stack([dict(c.named_parameters())[name] for c in critics])
+               for name, _ in critics[0].named_parameters()}
+    s, a = torch.randn(7, 6), torch.randn(7, 2)
+    q = tfc_q_value(s, a, stacked)
+    assert q.shape == (3, 7, 1)
+    for k, critic in enumerate(critics):
+        torch.testing.assert_close(q[k], critic(s, a))

@@ -22,6 +22,7 @@ ROOT = Path(__file__).resolve().parents[1]
 RUN = ["experiment=hmcdm", "train=smoke", "train.total_frames=800", "model=small",
        "model.actor_widths=[32,32]", "model.critic_widths=[32,32]", "algo.batch_size=16",
        "algo.init_random_frames=80", "algo.buffer_size=10000", "train.save_buffer=true",
+       "train.checkpoint_every_frames=100",
        "fusion.schedule=linear", "fusion.decay_frames=800", "logger.progress_bar=false"]
 #: columns that measure the machine, not the run
 TIMING = {"wall_s", "env_frames_per_s", "updates_per_s"}
@@ -59,7 +60,9 @@ def test_killed_at_random_moments_then_resumed_ends_like_an_uninterrupted_run(tm
             if ckpt.exists() and load_checkpoint(ckpt)["counters"]["frames"] > before:
                 break
             time.sleep(0.05)
-        time.sleep(rng.uniform(0.0, 0.4))  # then kill at a random moment
+        # then kill at a random moment, soon enough (a training batch is ~0.1 s) that three
+        # attempts of one checkpoint each cannot reach the end of the run
+        time.sleep(rng.uniform(0.0, 0.1))
         if proc.poll() is None:
             os.kill(proc.pid, sig)
         _, err = proc.communicate(timeout=60)

@@ -6,15 +6,16 @@ physical velocities with Eq. 2).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 import torch
+import torch.nn.functional as F
 from torch import nn
 from torchrl.data import TensorSpec
 from torchrl.modules import Actor as TorchRLActor
 from torchrl.modules import ValueOperator
 
-__all__ = ["CRITIC_MODES", "Actor", "TFCCritic", "make_actor", "make_critic"]
+__all__ = ["CRITIC_MODES", "Actor", "TFCCritic", "make_actor", "make_critic", "tfc_q_value"]
 
 #: ``trainable``: W_Ts, W_Ta, b_Ta learn. ``reference_frozen``: they never receive gradients, as
 #: in the widely used public implementation that reads them through ``.data``.
@@ -61,13 +62,45 @@ class TFCCritic(nn.Module):
         self.head = nn.Linear(widths[1], 1)
 
     def forward(self, state: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
-        l_s = torch.relu(self.fc_state(state))
-        w_ts = self.transform_state.weight
-        w_ta, b_ta = self.transform_action.weight, self.transform_action.bias
-        if self.mode == "reference_frozen":
-            w_ts, w_ta, b_ta = w_ts.detach(), w_ta.detach(), b_ta.detach()
-        l_c = l_s @ w_ts.T + action @ w_ta.T + b_ta
-        return self.head(torch.relu(l_c))
+        params = {"fc_state.weight": self.fc_state.weight, "fc_state.bias": self.fc_state.bias,
+                  "transform_state.weight": self.transform_state.weight,
+                  "transform_action.weight": self.transform_action.weight,
+                  "transform_action.bias": self.transform_action.bias,
+                  "head.weight": self.head.weight, "head.bias": self.head.bias}
+        return tfc_q_value(state, action, params, frozen=self.mode == "reference_frozen")
+
+
+def _linear(x: torch.Tensor, weight: torch.Tensor, bias: torch.Tensor | None = None
+            ) -> torch.Tensor:
+    """``x W^T + b``. With a stack of K weights ``(K, out, in)`` (twin critics), ``x`` of
+    shape ``(B, in)`` or ``(K, B, in)`` gives ``(K, B, out)`` in one batched matmul."""
+    if weight.dim() == 2:
+        return F.linear(x, weight, bias)
+    if x.dim() == 2:
+        x = x.expand(weight.shape[0], *x.shape)
+    # computed as (W x^T)^T: the weight's gradient then comes out in the weight's own
+    # (K, out, in) layout, where x W^T would need a transposed copy of it in every backward
+    if bias is None:
+        return torch.bmm(weight, x.mT).mT
+    return torch.baddbmm(bias.unsqueeze(-1), weight, x.mT).mT
+
+
+def tfc_q_value(state: torch.Tensor, action: torch.Tensor, params: Mapping[str, torch.Tensor],
+                frozen: bool = False) -> torch.Tensor:
+    """Eq. (3) on explicit parameters (names as in :class:`TFCCritic`): ``Q(s, a)``, shape
+    ``(..., 1)``.
+
+    Parameters stacked along a leading dim K (TorchRL's twin critics: ``(K, out, in)``)
+    evaluate all K critics at once on a ``(B, dim)`` batch and give ``(K, B, 1)``.
+    ``frozen`` (``reference_frozen`` mode) detaches ``W_Ts``, ``W_Ta`` and ``b_Ta``.
+    """
+    w_ts = params["transform_state.weight"]
+    w_ta, b_ta = params["transform_action.weight"], params["transform_action.bias"]
+    if frozen:
+        w_ts, w_ta, b_ta = w_ts.detach(), w_ta.detach(), b_ta.detach()
+    l_s = torch.relu(_linear(state, params["fc_state.weight"], params["fc_state.bias"]))
+    l_c = _linear(l_s, w_ts) + _linear(action, w_ta, b_ta)
+    return _linear(torch.relu(l_c), params["head.weight"], params["head.bias"])
 
 
 def make_actor(action_spec: TensorSpec, state_dim: int = 24,

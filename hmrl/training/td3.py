@@ -16,13 +16,16 @@ from torchrl.data import LazyMemmapStorage, LazyTensorStorage, TensorDictReplayB
 from torchrl.data.replay_buffers import RandomSampler
 from torchrl.modules import AdditiveGaussianModule
 from torchrl.objectives import SoftUpdate, TD3Loss, ValueEstimators
+from torchrl.objectives.utils import distance_loss
 
 from hmrl.models import make_actor, make_critic
+from hmrl.models.networks import TFCCritic, tfc_q_value
 from hmrl.training.config import AlgoConfig, ModelConfig
 
 __all__ = [
     "REPLAY_KEYS",
     "TD3",
+    "TwinCriticTD3Loss",
     "make_exploration_policy",
     "make_replay_buffer",
     "make_td3",
@@ -41,13 +44,86 @@ REPLAY_KEYS = (
 )
 
 
+class TwinCriticTD3Loss(TD3Loss):
+    """TorchRL's ``TD3Loss`` (same parameters, targets, ``SoftUpdate`` and state dict) with
+    its two losses computed on tensors, for the paper's TFC/CFC critic.
+
+    The same quantities as the parent: target policy smoothing, the smaller of the twin target
+    Q's, TD(0) targets through ``gamma`` of the value estimator (``terminated`` stops the
+    bootstrap), the distance loss summed over the critics; the actor maximises Q1. What differs
+    is how: both critics in one batched matmul per layer on their stacked parameters (no
+    ``vmap``), no per-call parameter swapping for the online actor (its parameters are the
+    module's own), no TensorDict round trips, and the actor loss evaluates Q1 only (the
+    parent evaluates both and uses the first). ``scripts/bench_learner.py`` measures it.
+    """
+
+    def __init__(self, actor_network, qvalue_network, **kwargs) -> None:
+        if not isinstance(getattr(qvalue_network, "module", None), TFCCritic):
+            raise TypeError("TwinCriticTD3Loss needs the TFC/CFC critic (hmrl.models."
+                            "make_critic); use torchrl's TD3Loss for other critics")
+        super().__init__(actor_network, qvalue_network, **kwargs)
+        if self.reduction != "mean":
+            raise ValueError(f"TwinCriticTD3Loss reduces by the mean, got {self.reduction!r}")
+        self._frozen = qvalue_network.module.mode == "reference_frozen"
+
+    def _flat(self, name: str) -> dict[str, torch.Tensor]:
+        """``{"fc_state.weight": tensor, ...}`` of one parameter set, built once: the tensors
+        are updated in place (optimisers, ``SoftUpdate``); :meth:`load_state_dict` rebuilds."""
+        cache = self.__dict__.setdefault("_flat_params", {})
+        if name not in cache:
+            cache[name] = {".".join(k[1:]): v
+                           for k, v in getattr(self, name).items(True, True)}
+        return cache[name]
+
+    def load_state_dict(self, *args, **kwargs):
+        self.__dict__.pop("_flat_params", None)
+        return super().load_state_dict(*args, **kwargs)
+
+    def _state(self, tensordict: TensorDictBase, next_: bool = False) -> torch.Tensor:
+        key = self.actor_network.in_keys[0]
+        return tensordict.get(("next", key) if next_ else key)
+
+    def value_loss(self, tensordict: TensorDictBase) -> tuple[torch.Tensor, dict]:
+        keys = self.tensor_keys
+        state, action = self._state(tensordict), tensordict.get(keys.action)
+        noise = (torch.randn_like(action) * self.policy_noise).clamp(-self.noise_clip,
+                                                                     self.noise_clip)
+        with torch.no_grad():
+            next_state = self._state(tensordict, next_=True)
+            next_action = torch.func.functional_call(
+                self.actor_network.module, self._flat("target_actor_network_params"),
+                (next_state,))
+            next_action = (next_action + noise).clamp(self.min_action, self.max_action)
+            next_q = tfc_q_value(next_state, next_action,
+                                 self._flat("target_qvalue_network_params"),
+                                 self._frozen).squeeze(-1).min(0).values
+            reward = tensordict.get(("next", keys.reward)).squeeze(-1)
+            alive = ~tensordict.get(("next", keys.terminated)).squeeze(-1)
+            target = reward + self.value_estimator.gamma * alive * next_q
+        current = tfc_q_value(state, action, self._flat("qvalue_network_params"),
+                              self._frozen).squeeze(-1)
+        loss = distance_loss(current, target.expand_as(current),
+                             loss_function=self.loss_function).sum(0).mean()
+        metadata = {"td_error": (current.detach() - target).pow(2), "next_state_value": next_q,
+                    "pred_value": current.detach(), "target_value": target}
+        return loss, metadata
+
+    def actor_loss(self, tensordict: TensorDictBase) -> tuple[torch.Tensor, dict]:
+        state = self._state(tensordict)
+        action = self.actor_network.module(state)  # online parameters: the module's own
+        q1 = {k: v[0].detach() for k, v in
+              self._flat("qvalue_network_params").items()}
+        value = tfc_q_value(state, action, q1, self._frozen).squeeze(-1)
+        return -value.mean(), {"state_action_value_actor": value.detach()}
+
+
 @dataclass
 class TD3:
     """The learner's parts, as TorchRL's TD3 example keeps them."""
 
     actor: torch.nn.Module
     critic: torch.nn.Module
-    loss: TD3Loss
+    loss: TwinCriticTD3Loss
     target_updater: SoftUpdate
     actor_optimizer: torch.optim.Optimizer
     critic_optimizer: torch.optim.Optimizer
@@ -74,7 +150,7 @@ def make_td3(action_spec: TensorSpec, model: ModelConfig, algo: AlgoConfig,
     actor = make_actor(action_spec, state_dim, model.actor_widths)
     critic = make_critic(state_dim, action_spec.shape[-1], model.critic_widths,
                          model.critic_mode)
-    loss = TD3Loss(
+    loss = TwinCriticTD3Loss(
         actor, critic, action_spec=action_spec, num_qvalue_nets=2,
         policy_noise=algo.policy_noise, noise_clip=algo.noise_clip,
         loss_function=algo.loss_function, delay_actor=True, delay_qvalue=True,
