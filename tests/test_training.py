@@ -212,3 +212,38 @@ def test_human_replay_is_a_group_option():
     assert cfg.human.operator == "replay" and cfg.human.replay_file == "session.jsonl"
     with pytest.raises(ConfigError, match="replay_file"):
         compose_run("human=replay")
+
+
+EVALS = [*TINY, "train.eval_every_frames=160", "train.eval_episodes=2",
+         "env.termination.max_steps=40", "train.eval_seed=7"]
+
+
+def _evals(run_dir):
+    return list(csv.DictReader(open(run_dir / "evals.csv", newline="")))
+
+
+def test_periodic_evaluation_at_its_frames_also_after_a_resume(tmp_path):
+    whole, split = tmp_path / "whole", tmp_path / "split"
+    train(compose_run(*EVALS, "train.total_frames=400"), whole)
+    train(compose_run(*EVALS, "train.total_frames=200"), split)
+    train(compose_run(*EVALS, "train.total_frames=400", "resume=true"), split)
+    rows, ref = _evals(split), _evals(whole)
+    # due at the first batch (40 frames), then every 160 frames; the cadence survives a resume
+    assert [int(r["frames"]) for r in rows] == [int(r["frames"]) for r in ref] == [40, 200, 360]
+    assert [r["success_rate"] for r in rows] == [r["success_rate"] for r in ref]
+    assert all(int(r["episodes"]) == 2 for r in rows)
+    train_s = [float(r["train_s"]) for r in rows]
+    assert train_s == sorted(train_s) and float(rows[-1]["eval_s"]) > 0
+    counters = load_checkpoint(split / "checkpoints" / "last.pt")["counters"]
+    # the training clock excludes the evaluations' time
+    assert counters["eval_s"] == pytest.approx(float(rows[-1]["eval_s"]), abs=0.01)
+    assert float(rows[-1]["train_s"]) <= counters["wall_s"] - counters["eval_s"] + 0.01
+
+
+def test_training_stops_at_the_first_evaluation_reaching_its_target(tmp_path, capsys):
+    # a goal radius that every start lies within: every evaluation episode succeeds
+    summary = train(compose_run(*EVALS, "env.termination.goal_radius=40",
+                                "train.stop_at_eval_success=0.9"), tmp_path)
+    assert summary["frames"] == 40
+    assert [float(r["success_rate"]) for r in _evals(tmp_path)] == [1.0]
+    assert "evaluation success 1.00 >= 0.9" in capsys.readouterr().out

@@ -1,10 +1,14 @@
 num_robots: 16
 total_frames: 300000
 frames_per_batch: 256
-max_wall_minutes: 0        # 0 = no wall-clock limit; else checkpoint and stop after it
+max_wall_minutes: 0        # 0 = no limit; else checkpoint and stop after this much training
+                           # time (periodic evaluations excluded)
 log_every_frames: 5000
 eval_every_frames: 50000
-eval_episodes: 48
+eval_episodes: 48         # per periodic evaluation (0: none); each adds a row to evals.csv
+eval_every_minutes: 0      # also evaluate every this many minutes of training time (0: off)
+eval_seed: null            # the evaluations' fixed scenarios; null: the run's seed
+stop_at_eval_success: 0    # > 0: stop at the first periodic evaluation reaching this success
 checkpoint_every_frames: 25000
 save_buffer: false         # true: the replay buffer is dumped with each checkpoint
 torch_threads: 1

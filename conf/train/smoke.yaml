@@ -6,6 +6,9 @@ max_wall_minutes: 0
 log_every_frames: 100
 eval_every_frames: 0
 eval_episodes: 0
+eval_every_minutes: 0
+eval_seed: null
+stop_at_eval_success: 0
 checkpoint_every_frames: 200
 save_buffer: false
 torch_threads: 1

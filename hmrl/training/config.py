@@ -84,6 +84,11 @@ class AlgoConfig:
 class TrainConfig:
     """Budget and cadence, in env frames (one frame = one robot step).
 
+    Periodic evaluation (``eval_episodes`` episodes, on fixed scenarios drawn from
+    ``eval_seed``, the run's seed if None) runs every ``eval_every_frames`` frames and/or every
+    ``eval_every_minutes`` of training time; each writes a row of ``evals.csv``. Training time
+    (what ``max_wall_minutes`` bounds) excludes these evaluations. ``stop_at_eval_success``
+    > 0 ends the run at the first periodic evaluation that reaches it.
     ``min_start_goal_distance`` (m), if set, replaces the env's for the *training* episodes
     only (nearer goals give early successes); evaluation always uses the env config."""
 
@@ -94,6 +99,9 @@ class TrainConfig:
     log_every_frames: int = 5_000
     eval_every_frames: int = 50_000
     eval_episodes: int = 48
+    eval_every_minutes: float = 0.0
+    eval_seed: int | None = None
+    stop_at_eval_success: float = 0.0
     checkpoint_every_frames: int = 25_000
     save_buffer: bool = False
     torch_threads: int = 1
@@ -110,9 +118,11 @@ class TrainConfig:
         if self.min_start_goal_distance is not None and self.min_start_goal_distance < 0:
             raise ValueError("train.min_start_goal_distance must be >= 0 m")
         if min(self.eval_every_frames, self.eval_episodes, self.max_wall_minutes,
-               self.max_episodes) < 0:
-            raise ValueError("train.eval_every_frames, eval_episodes, max_wall_minutes and "
-                             "max_episodes must be >= 0")
+               self.max_episodes, self.eval_every_minutes) < 0:
+            raise ValueError("train.eval_every_frames, eval_every_minutes, eval_episodes, "
+                             "max_wall_minutes and max_episodes must be >= 0")
+        if not 0 <= self.stop_at_eval_success <= 1:
+            raise ValueError("train.stop_at_eval_success must be a success rate in [0, 1]")
 
 
 @dataclass(frozen=True)

@@ -44,25 +44,45 @@ METRIC_FIELDS = (
 )
 
 
-class MetricsLog:
-    """``metrics.csv`` (one row per log step) and, optionally, TensorBoard scalars."""
+#: ``evals.csv``: one row per periodic evaluation (``train_s``: training wall time, evaluations
+#: excluded; ``eval_s``: the evaluations' own time so far)
+EVAL_FIELDS = ("frames", "updates", "train_s", "eval_s", "episodes", "success_rate",
+               "collision_rate", "timeout_rate")
 
-    def __init__(self, run_dir: Path, backend: str, keep_rows: int | None = None,
-                 families: tuple[str, ...] = ()) -> None:
-        """``keep_rows``: resume after that many rows (rows written after the checkpoint are
-        dropped, so none is lost or duplicated); None: a new file."""
-        self.path = run_dir / "metrics.csv"
+
+class CsvLog:
+    """A CSV file of ``fields`` that a resumed run continues after its first ``keep_rows``
+    rows (rows written after the checkpoint are dropped: none lost or duplicated)."""
+
+    def __init__(self, path: Path, fields: tuple[str, ...], keep_rows: int | None = None) -> None:
+        self.path, self.fields = path, fields
         kept: list[dict] = []
-        if keep_rows is not None and self.path.exists():
-            with open(self.path, newline="") as f:
+        if keep_rows is not None and path.exists():
+            with open(path, newline="") as f:
                 kept = list(csv.DictReader(f))[:keep_rows]
-        self._file = open(self.path, "w", newline="")
-        self.fields = (*METRIC_FIELDS, *(f"success_rate/{f}" for f in families))
-        self._writer = csv.DictWriter(self._file, fieldnames=self.fields)
+        self._file = open(path, "w", newline="")
+        self._writer = csv.DictWriter(self._file, fieldnames=fields)
         self._writer.writeheader()
         self._writer.writerows(kept)
         self._file.flush()
         self.rows = len(kept)
+
+    def write(self, row: dict) -> None:
+        self._writer.writerow({k: row.get(k, "") for k in self.fields})
+        self._file.flush()
+        self.rows += 1
+
+    def close(self) -> None:
+        self._file.close()
+
+
+class MetricsLog(CsvLog):
+    """``metrics.csv`` (one row per log step) and, optionally, TensorBoard scalars."""
+
+    def __init__(self, run_dir: Path, backend: str, keep_rows: int | None = None,
+                 families: tuple[str, ...] = ()) -> None:
+        super().__init__(run_dir / "metrics.csv",
+                         (*METRIC_FIELDS, *(f"success_rate/{f}" for f in families)), keep_rows)
         self._tb = None
         if backend == "tensorboard":
             from torchrl.record.loggers import TensorboardLogger
@@ -70,16 +90,11 @@ class MetricsLog:
             self._tb = TensorboardLogger(exp_name="tb", log_dir=str(run_dir))
 
     def write(self, row: dict) -> None:
-        self._writer.writerow({k: row.get(k, "") for k in self.fields})
-        self._file.flush()
-        self.rows += 1
+        super().write(row)
         if self._tb is not None:
             for k, v in row.items():
                 if k != "frames" and isinstance(v, (int, float)) and math.isfinite(v):
                     self._tb.log_scalar(k, v, step=row["frames"])
-
-    def close(self) -> None:
-        self._file.close()
 
 
 class TrainingInterrupted(Exception):
@@ -122,16 +137,16 @@ class _StopOnSignal:
 
 @dataclass
 class Every:
-    """A cadence in env frames: due at the first check and then once ``period`` frames have
-    passed since it last fired (``period <= 0``: never)."""
+    """A cadence in env frames (or in seconds of training time): due at the first check and
+    then once ``period`` has passed since it last fired (``period <= 0``: never)."""
 
-    period: int
-    next: int = 0
+    period: float
+    next: float = 0
 
-    def due(self, frames: int) -> bool:
-        if self.period <= 0 or frames < self.next:
+    def due(self, now: float) -> bool:
+        if self.period <= 0 or now < self.next:
             return False
-        self.next = frames + self.period
+        self.next = now + self.period
         return True
 
 
@@ -149,14 +164,22 @@ class _Run:
         self.policy = self.stack.policy(RandomWarmup(
             self.learner.exploration, env.action_spec_unbatched, cfg.algo.init_random_frames))
         tc = cfg.train
-        self.counters = {"frames": 0, "episodes": 0, "wall_s": 0.0}
+        # wall_s: since the start, evaluations included; eval_s: the periodic evaluations'
+        self.counters = {"frames": 0, "episodes": 0, "wall_s": 0.0, "eval_s": 0.0}
         self.cadence = {"log": Every(tc.log_every_frames), "eval": Every(tc.eval_every_frames),
+                        "eval_time": Every(60 * tc.eval_every_minutes),
                         "checkpoint": Every(tc.checkpoint_every_frames)}
         self.window = _Window()
         self.metrics_rows: int | None = None
+        self.eval_rows: int | None = None
+
+    @property
+    def train_s(self) -> float:
+        """Training wall time (s): periodic evaluations excluded."""
+        return self.counters["wall_s"] - self.counters["eval_s"]
 
     # ------------------------------------------------------------------ checkpoints
-    def save(self, collector, metrics_rows: int) -> None:
+    def save(self, collector, metrics_rows: int, eval_rows: int) -> None:
         """Checkpoint: every part's ``state_dict`` and the collector's carrier (the env's
         next input, so the episodes in progress go on after a resume)."""
         cfg, run_dir = self.cfg, self.run_dir
@@ -174,6 +197,7 @@ class _Run:
             "carrier": _carrier(collector).clone(),
             "window": copy.deepcopy(vars(self.window)),
             "metrics_rows": metrics_rows,
+            "eval_rows": eval_rows,
             "rng": rng_state(),
             "buffer": dump,
         })
@@ -189,9 +213,10 @@ class _Run:
         self.learner.load_state_dict(state["learner"])
         self.counters.update(state["counters"])
         for k, c in self.cadence.items():
-            c.next = state["cadence"][k]
+            c.next = state["cadence"].get(k, 0)
         vars(self.window).update(state["window"])
         self.metrics_rows = state["metrics_rows"]
+        self.eval_rows = state.get("eval_rows", 0)
         dump = state.get("buffer")
         if dump and (self.run_dir / dump).exists():
             self.learner.buffer.loads(self.run_dir / dump)
@@ -253,21 +278,23 @@ def train(cfg: RunConfig, run_dir: str | Path) -> dict:
     scenario = cfg.env.scenario
     log = MetricsLog(run_dir, cfg.logger.backend, keep_rows=run.metrics_rows,
                      families=tuple(sorted(scenario.mix)) if scenario.family == "mixed" else ())
+    evals = CsvLog(run_dir / "evals.csv", EVAL_FIELDS, keep_rows=run.eval_rows)
     bar = _progress_bar(cfg, run.counters["frames"])
     try:
         with _StopOnSignal() as stop:
-            _collect_and_learn(run, collector, log, bar, stop)
+            _collect_and_learn(run, collector, log, evals, bar, stop)
     finally:
         collector.shutdown()
         log.close()
+        evals.close()
         if bar is not None:
             bar.close()
     return _finish(cfg, run_dir, run)
 
 
-def _collect_and_learn(run: _Run, collector, log: MetricsLog, bar, stop=None) -> None:
-    cfg, tc, learner, window, counters = run.cfg, run.cfg.train, run.learner, run.window, \
-        run.counters
+def _collect_and_learn(run: _Run, collector, log: MetricsLog, evals: CsvLog, bar,
+                       stop=None) -> None:
+    tc, learner, window, counters = run.cfg.train, run.learner, run.window, run.counters
     t_start = time.perf_counter() - counters["wall_s"]
     t_env = time.perf_counter()
     for data in collector:
@@ -284,27 +311,54 @@ def _collect_and_learn(run: _Run, collector, log: MetricsLog, bar, stop=None) ->
         counters["wall_s"] = time.perf_counter() - t_start
         if bar is not None:
             bar.update(frames)
-        if tc.eval_episodes and run.cadence["eval"].due(counters["frames"]):
-            window.eval_success = _quick_eval(cfg, learner.actor)
+        by_frames = tc.eval_episodes and run.cadence["eval"].due(counters["frames"])
+        by_time = tc.eval_episodes and run.cadence["eval_time"].due(run.train_s)
+        good_enough = False
+        if by_frames or by_time:
+            success = _periodic_eval(run, evals)
+            counters["wall_s"] = time.perf_counter() - t_start
+            good_enough = 0 < tc.stop_at_eval_success <= success
         if run.cadence["log"].due(counters["frames"]):
             _log_row(log, window, counters, learner, bar)
-        out_of_time = tc.max_wall_minutes and counters["wall_s"] > 60 * tc.max_wall_minutes
+        out_of_time = tc.max_wall_minutes and run.train_s > 60 * tc.max_wall_minutes
         enough = tc.max_episodes and counters["episodes"] + window.episodes >= tc.max_episodes
         if run.cadence["checkpoint"].due(counters["frames"]) or out_of_time:
-            run.save(collector, log.rows)
+            run.save(collector, log.rows, evals.rows)
         if out_of_time:
             print(f"stopping: wall-clock budget of {tc.max_wall_minutes} min reached")
         if enough:
             print(f"stopping: {tc.max_episodes} episodes reached")
-        if out_of_time or enough:
+        if good_enough:
+            print(f"stopping: evaluation success {run.window.eval_success:.2f} >= "
+                  f"{tc.stop_at_eval_success}")
+        if out_of_time or enough or good_enough:
             break
         if stop is not None and stop.requested:
-            run.save(collector, log.rows)  # this batch is complete: nothing is lost
+            run.save(collector, log.rows, evals.rows)  # this batch is complete: nothing lost
             raise TrainingInterrupted(run.run_dir, counters["frames"], stop.requested)
         t_env = time.perf_counter()
     if window.frames:
         _log_row(log, window, counters, learner, bar)
-    run.save(collector, log.rows)
+    run.save(collector, log.rows, evals.rows)
+
+
+def _periodic_eval(run: _Run, evals: CsvLog) -> float:
+    """``train.eval_episodes`` deterministic episodes on fixed scenarios (``train.eval_seed``)
+    with the current actor; one row in ``evals.csv``, the success rate in the next log row.
+    Its time counts in ``eval_s``, not in the training time."""
+    cfg, counters = run.cfg, run.counters
+    t0 = time.perf_counter()
+    k = cfg.train.eval_episodes
+    seed = cfg.seed if cfg.train.eval_seed is None else cfg.train.eval_seed
+    summary = evaluate(run.learner.actor, cfg.env, epochs=1, episodes_per_epoch=k,
+                       num_robots=min(k, cfg.eval.num_robots), seed=seed).summary
+    run.window.eval_success = summary["success_rate"]
+    counters["eval_s"] += time.perf_counter() - t0
+    evals.write({"frames": counters["frames"], "updates": run.learner.td3.updates,
+                 "train_s": round(run.train_s, 2), "eval_s": round(counters["eval_s"], 2),
+                 "episodes": k, **{f"{o}_rate": summary[f"{o}_rate"]
+                                   for o in ("success", "collision", "timeout")}})
+    return summary["success_rate"]
 
 
 def _log_row(log: MetricsLog, window, counters: dict, learner: Learner, bar) -> None:
@@ -324,13 +378,6 @@ def _progress_bar(cfg: RunConfig, initial: int):
 
     return tqdm(total=cfg.train.total_frames, initial=initial, unit="frame", desc=cfg.name,
                 dynamic_ncols=True)
-
-
-def _quick_eval(cfg: RunConfig, actor) -> float:
-    k = cfg.train.eval_episodes
-    result = evaluate(actor, cfg.env, epochs=1, episodes_per_epoch=k,
-                      num_robots=min(k, cfg.eval.num_robots), seed=cfg.seed)
-    return result.summary["success_rate"]
 
 
 def save_policy(run_dir: Path, cfg: RunConfig, actor: torch.nn.Module, frames: int) -> Path:
