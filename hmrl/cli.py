@@ -66,12 +66,14 @@ def _user_error(err: Exception, config_error: type) -> None:
     import os
 
     from hmrl.envs import MapError, ScenarioError
+    from hmrl.training.checkpoint import CheckpointError
 
     if os.environ.get("HYDRA_FULL_ERROR") == "1":
         return
     if isinstance(err, config_error):
         message = f"invalid config: {err}"
-    elif isinstance(err, (FileNotFoundError, FileExistsError, MapError, ScenarioError)):
+    elif isinstance(err, (FileNotFoundError, FileExistsError, MapError, ScenarioError,
+                          CheckpointError)):
         message = str(err)
     else:
         return

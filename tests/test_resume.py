@@ -34,7 +34,7 @@ def _rows(run_dir: Path) -> list[dict]:
 
 
 def _actor(run_dir: Path) -> dict:
-    return torch.load(run_dir / "actor.pt", weights_only=False)["actor"]
+    return load_checkpoint(run_dir / "actor.pt")["actor"]
 
 
 def _start(run_dir: Path, resume: bool) -> subprocess.Popen:

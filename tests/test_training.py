@@ -233,7 +233,7 @@ def test_periodic_evaluation_at_its_frames_also_after_a_resume(tmp_path):
     assert [r["success_rate"] for r in rows] == [r["success_rate"] for r in ref]
     assert all(int(r["episodes"]) == 2 for r in rows)
     train_s = [float(r["train_s"]) for r in rows]
-    assert train_s == sorted(train_s) and float(rows[-1]["eval_s"]) > 0
+    assert train_s == sorted(train_s) and train_s[0] >= 0 and float(rows[-1]["eval_s"]) > 0
     counters = load_checkpoint(split / "checkpoints" / "last.pt")["counters"]
     # the training clock excludes the evaluations' time
     assert counters["eval_s"] == pytest.approx(float(rows[-1]["eval_s"]), abs=0.01)

@@ -347,7 +347,7 @@ def _periodic_eval(run: _Run, evals: CsvLog) -> float:
     with the current actor; one row in ``evals.csv``, the success rate in the next log row.
     Its time counts in ``eval_s``, not in the training time."""
     cfg, counters = run.cfg, run.counters
-    t0 = time.perf_counter()
+    train_s, t0 = run.train_s, time.perf_counter()
     k = cfg.train.eval_episodes
     seed = cfg.seed if cfg.train.eval_seed is None else cfg.train.eval_seed
     summary = evaluate(run.learner.actor, cfg.env, epochs=1, episodes_per_epoch=k,
@@ -355,7 +355,7 @@ def _periodic_eval(run: _Run, evals: CsvLog) -> float:
     run.window.eval_success = summary["success_rate"]
     counters["eval_s"] += time.perf_counter() - t0
     evals.write({"frames": counters["frames"], "updates": run.learner.td3.updates,
-                 "train_s": round(run.train_s, 2), "eval_s": round(counters["eval_s"], 2),
+                 "train_s": round(train_s, 2), "eval_s": round(counters["eval_s"], 2),
                  "episodes": k, **{f"{o}_rate": summary[f"{o}_rate"]
                                    for o in ("success", "collision", "timeout")}})
     return summary["success_rate"]

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import torch
 from torchrl.data import Bounded
 
 from hmrl.config import from_dict
 from hmrl.models import make_actor
+from hmrl.training.checkpoint import load_checkpoint
 from hmrl.training.config import ModelConfig
 
 
@@ -17,8 +17,8 @@ def load_actor(path: str | Path, state_dim: int = 24):
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"no policy file at {path}")
-    state = torch.load(path, map_location="cpu", weights_only=False)
-    if "config" not in state:
+    state = load_checkpoint(path)  # digest checked, no pickled code run
+    if not isinstance(state, dict) or "config" not in state:
         raise ValueError(f"{path} is not an hmrl policy file (no 'config' entry)")
     model = from_dict(ModelConfig, state["config"]["model"], "model")
     actor = make_actor(Bounded(-1.0, 1.0, shape=(2,)), state_dim, model.actor_widths)

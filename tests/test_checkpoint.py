@@ -1,0 +1,64 @@
+"""Checkpoint files: digest-checked, never running pickled code, clear errors when damaged."""
+
+import os
+
+import numpy as np
+import pytest
+import torch
+
+from hmrl.training.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
+
+
+def _state():
+    return {"config": {"model": {"actor_widths": [4, 4]}}, "tensor": torch.arange(6.0),
+            "array": np.linspace(0, 1, 5), "nested": {"ints": (1, 2), "rng": np.random.
+                                                        default_rng(0).bit_generator.state}}
+
+
+def test_round_trip_keeps_tensors_arrays_and_plain_data(tmp_path):
+    path = save_checkpoint(tmp_path / "c.pt", _state())
+    back = load_checkpoint(path)
+    assert torch.equal(back["tensor"], torch.arange(6.0))
+    np.testing.assert_array_equal(back["array"], np.linspace(0, 1, 5))
+    assert back["nested"]["ints"] == (1, 2) and not (tmp_path / "c.pt.tmp").exists()
+
+
+class _Payload:
+    def __init__(self, marker):
+        self.marker = marker
+
+    def __reduce__(self):
+        return os.system, (f"touch {self.marker}",)
+
+
+@pytest.mark.parametrize("wrapped", [False, True])
+def test_a_file_that_would_run_code_is_refused_and_runs_nothing(tmp_path, wrapped):
+    marker = tmp_path / "pwned"
+    path = tmp_path / "actor.pt"
+    if wrapped:  # inside hmrl's own format, with a valid digest
+        save_checkpoint(path, {"config": {}, "actor": _Payload(marker)})
+    else:  # a plain torch.save, as a foreign file would be
+        torch.save({"config": {}, "actor": _Payload(marker)}, path)
+    with pytest.raises(CheckpointError, match="system"):
+        load_checkpoint(path)
+    assert not marker.exists()
+
+
+def test_flipped_bytes_and_empty_files_fail_by_name(tmp_path):
+    path = save_checkpoint(tmp_path / "c.pt", {"w": torch.randn(20_000)})
+    data = bytearray(path.read_bytes())
+    middle = len(data) // 2
+    data[middle:middle + 2000] = bytes(b ^ 0xFF for b in data[middle:middle + 2000])
+    path.write_bytes(bytes(data))
+    with pytest.raises(CheckpointError, match="damaged"):
+        load_checkpoint(path)
+    path.write_bytes(b"")
+    with pytest.raises(CheckpointError, match="empty"):
+        load_checkpoint(path)
+    with pytest.raises(FileNotFoundError):
+        load_checkpoint(tmp_path / "missing.pt")
+
+
+def test_checkpoints_of_the_earlier_format_still_load(tmp_path):
+    torch.save({"config": {"x": 1}, "actor": {"w": torch.ones(2)}}, tmp_path / "old.pt")
+    assert torch.equal(load_checkpoint(tmp_path / "old.pt")["actor"]["w"], torch.ones(2))
