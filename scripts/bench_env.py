@@ -23,8 +23,9 @@ import statistics
 import time
 
 import numpy as np
-import pybullet
 import torch
+
+from hmrl.envs.world import pybullet  # imported quietly (no build banner)
 
 
 def bare_cast_rate(env, seconds: float) -> float:

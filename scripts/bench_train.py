@@ -20,6 +20,7 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import logging
 import os
 import platform
 import statistics
@@ -73,6 +74,7 @@ def main() -> None:
     parser.add_argument("--eval-seed", type=int, default=1000)
     parser.add_argument("--out", default="outputs/bench_train")
     args, overrides = parser.parse_known_args()
+    logging.getLogger("torchrl").setLevel(logging.WARNING)  # its INFO lines: noise here
     print(f"machine: {platform.machine()}, {os.cpu_count()} cores, torch {torch.__version__}; "
           f"{args.experiment} {' '.join(overrides)}; eval every {args.eval_every} min of "
           f"training, {args.eval_episodes} episodes, eval seed {args.eval_seed}")

@@ -12,9 +12,37 @@ import math
 from operator import itemgetter
 
 import numpy as np
-import pybullet
 
 from hmrl.envs.scenarios import Arena
+
+
+def _import_pybullet_quietly():
+    """pybullet prints its build time on stderr (from C) when imported: swallow that line,
+    which otherwise opens the output of every hmrl command (import errors still raise)."""
+    import ctypes
+    import os
+    import sys
+
+    try:
+        sys.stderr.flush()
+        saved = os.dup(2)
+    except (OSError, ValueError, AttributeError):  # no real stderr: nothing to protect
+        import pybullet
+
+        return pybullet
+    try:
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), 2)
+            import pybullet
+
+            ctypes.CDLL(None).fflush(None)  # C stdio may hold the line in its buffer
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+    return pybullet
+
+
+pybullet = _import_pybullet_quietly()
 
 __all__ = ["MAX_RAYS_PER_CALL", "ArenaWorld", "arena_mesh"]
 
