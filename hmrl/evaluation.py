@@ -113,6 +113,7 @@ def evaluate(
     fusion=None,
     human=None,
     ltp=None,
+    first_scenario: int = 0,
 ) -> EvaluationResult:
     """Run ``epochs x episodes_per_epoch`` evaluation episodes of ``policy``.
 
@@ -125,11 +126,13 @@ def evaluate(
     ``ltp`` (an enabled :class:`~hmrl.ltp.LTPConfig`) local target points replace the goal the
     policy sees; episodes then report the share of steps an LTP drove and, with a human, the
     number of LTP choices the human made and the share of steps one was in force.
+    ``first_scenario`` shifts the scenario indices (``first_scenario + j``): a range disjoint
+    from the reported one (which starts at 0) for tuning.
     """
     env_config = env_config or EnvConfig()
     total = epochs * episodes_per_epoch
     num_robots = min(num_robots, total)
-    scenarios = EvaluationScenarios(make_scenario_source(env_config.scenario))
+    scenarios = EvaluationScenarios(make_scenario_source(env_config.scenario), first_scenario)
     with_human = fusion is not None and fusion.mode != "none"
     with_ltp = ltp is not None and ltp.enabled
     stack = build_stack(num_robots, env_config, seed, fusion=fusion if with_human else None,
@@ -158,7 +161,7 @@ def evaluate(
     td = env.reset()
     with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
         while len(rows) < total:
-            index = [s.index for s in base.scenarios]
+            index = [s.index - first_scenario for s in base.scenarios]
             shortest = [s.path_length for s in base.scenarios]
             td = policy(td)
             out, td = env.step_and_maybe_reset(td)

@@ -2,16 +2,18 @@
 seed, evaluates it on fixed scenarios every minute of training time, and reports the training
 wall time until the evaluation success first reaches 80 % and 90 %.
 
-The clock is training time: the periodic evaluations (``train.eval_every_minutes``, their
-scenarios fixed by ``--eval-seed``, disjoint from the training seeds' scenario streams) are
-timed apart and excluded. Each run stops at ``--minutes`` of training time, or earlier once an
-evaluation reaches ``--stop-at``. Runs go one after another (a time benchmark must not share
-the cores); each keeps its folder (``evals.csv``, ``metrics.csv``, ``actor.pt``) under
-``--out``, and a seed whose folder already holds ``evals.csv`` and ``summary.json`` is read,
-not retrained (delete the folder to rerun it).
+The clock is training time: the periodic evaluations (``train.eval_every_minutes``) are timed
+apart and excluded. They use the evaluation scenarios ``--first-scenario`` + 0, 1, ... of the
+experiment's arena: fixed, disjoint from the training streams, and (default 100000) from the
+range 0, 1, ... that hmrl's reported evaluations use, so choosing a recipe by this benchmark
+does not tune it on reported scenarios. Each run stops at ``--minutes`` of training time, or
+earlier once an evaluation reaches ``--stop-at``. Runs go one after another (a time benchmark
+must not share the cores); each keeps its folder (``evals.csv``, ``metrics.csv``,
+``actor.pt``) under ``--out``; a seed whose folder already holds ``evals.csv`` and
+``summary.json`` is read, not retrained (delete the folder to rerun it).
 
 Run: ``python scripts/bench_train.py [--experiment basic_drl_fast] [--seeds 0 1 2]
-[--minutes 12] [--stop-at 0.9] [--eval-episodes 50] [--eval-seed 1000] [--out DIR]
+[--minutes 12] [--stop-at 0.9] [--eval-episodes 50] [--first-scenario 100000] [--out DIR]
 [override ...]`` (extra arguments are Hydra overrides, e.g. ``algo.utd_ratio=0.5``).
 """
 
@@ -50,6 +52,7 @@ def run_seed(experiment: str, seed: int, args, overrides: list[str]) -> list[dic
             f"experiment={experiment}", f"seed={seed}", "logger.progress_bar=false",
             f"train.eval_every_minutes={args.eval_every}", "train.eval_every_frames=0",
             f"train.eval_episodes={args.eval_episodes}", f"train.eval_seed={args.eval_seed}",
+            f"train.eval_first_scenario={args.first_scenario}",
             f"train.max_wall_minutes={args.minutes}", f"train.stop_at_eval_success={args.stop_at}",
             "train.total_frames=100000000", *overrides,
         ])
@@ -71,13 +74,15 @@ def main() -> None:
                         help="stop a seed at the first evaluation reaching this (0: never)")
     parser.add_argument("--eval-every", type=float, default=1.0, help="minutes of training")
     parser.add_argument("--eval-episodes", type=int, default=50)
-    parser.add_argument("--eval-seed", type=int, default=1000)
+    parser.add_argument("--eval-seed", type=int, default=1000, help="the evaluations' noise")
+    parser.add_argument("--first-scenario", type=int, default=100_000)
     parser.add_argument("--out", default="outputs/bench_train")
     args, overrides = parser.parse_known_args()
     logging.getLogger("torchrl").setLevel(logging.WARNING)  # its INFO lines: noise here
     print(f"machine: {platform.machine()}, {os.cpu_count()} cores, torch {torch.__version__}; "
           f"{args.experiment} {' '.join(overrides)}; eval every {args.eval_every} min of "
-          f"training, {args.eval_episodes} episodes, eval seed {args.eval_seed}")
+          f"training, {args.eval_episodes} episodes from scenario {args.first_scenario}, "
+          f"noise seed {args.eval_seed}")
     print(f"{'seed':>4} {'to 80 %':>9} {'to 90 %':>9} {'best':>5} {'frames':>9} "
           f"{'updates':>8}  success at each evaluation")
     reached: dict[float, list[float | None]] = {t: [] for t in THRESHOLDS}

@@ -61,3 +61,19 @@ def test_outcomes_same_for_any_robot_count_without_noise(robots):
     reference = evaluate(ConstantPolicy((0.6, 0.0)), cfg, epochs=1, episodes_per_epoch=7,
                          num_robots=3)
     assert steps == [ep["steps"] for ep in reference.episodes]
+
+
+def test_first_scenario_shifts_the_scenario_range():
+    # noise-free and one robot: an episode depends on its scenario alone
+    from hmrl.envs.config import NoiseConfig
+
+    cfg = EnvConfig(noise=NoiseConfig(range_std=0.0, action_std=0.0),
+                    termination=TerminationConfig(max_steps=30))
+    policy = ConstantPolicy((0.5, 0.3))
+    whole = evaluate(policy, cfg, epochs=1, episodes_per_epoch=5, num_robots=1)
+    tail = evaluate(policy, cfg, epochs=1, episodes_per_epoch=3, num_robots=1, first_scenario=2)
+    assert [ep["episode"] for ep in tail.episodes] == [0, 1, 2]
+    keys = ("outcome", "steps", "return", "path_length")
+    assert [[ep[k] for k in keys] for ep in tail.episodes] == \
+        [[ep[k] for k in keys] for ep in whole.episodes[2:]]
+    assert [ep["return"] for ep in tail.episodes] != [ep["return"] for ep in whole.episodes[:3]]

@@ -8,6 +8,7 @@ eval_every_frames: 0
 eval_episodes: 0
 eval_every_minutes: 0
 eval_seed: null
+eval_first_scenario: 0
 stop_at_eval_success: 0
 checkpoint_every_frames: 200
 save_buffer: false

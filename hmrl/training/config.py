@@ -86,7 +86,9 @@ class TrainConfig:
 
     Periodic evaluation (``eval_episodes`` episodes, on fixed scenarios drawn from
     ``eval_seed``, the run's seed if None) runs every ``eval_every_frames`` frames and/or every
-    ``eval_every_minutes`` of training time; each writes a row of ``evals.csv``. Training time
+    ``eval_every_minutes`` of training time; each writes a row of ``evals.csv``. Its scenarios
+    are the evaluation scenarios ``eval_first_scenario`` + 0, 1, ... (the reported evaluations
+    use 0, 1, ...; a large offset keeps a tuning criterion off them). Training time
     (what ``max_wall_minutes`` bounds) excludes these evaluations. ``stop_at_eval_success``
     > 0 ends the run at the first periodic evaluation that reaches it.
     ``min_start_goal_distance`` (m), if set, replaces the env's for the *training* episodes
@@ -101,6 +103,7 @@ class TrainConfig:
     eval_episodes: int = 48
     eval_every_minutes: float = 0.0
     eval_seed: int | None = None
+    eval_first_scenario: int = 0
     stop_at_eval_success: float = 0.0
     checkpoint_every_frames: int = 25_000
     save_buffer: bool = False
@@ -118,9 +121,10 @@ class TrainConfig:
         if self.min_start_goal_distance is not None and self.min_start_goal_distance < 0:
             raise ValueError("train.min_start_goal_distance must be >= 0 m")
         if min(self.eval_every_frames, self.eval_episodes, self.max_wall_minutes,
-               self.max_episodes, self.eval_every_minutes) < 0:
+               self.max_episodes, self.eval_every_minutes, self.eval_first_scenario) < 0:
             raise ValueError("train.eval_every_frames, eval_every_minutes, eval_episodes, "
-                             "max_wall_minutes and max_episodes must be >= 0")
+                             "eval_first_scenario, max_wall_minutes and max_episodes must be "
+                             ">= 0")
         if not 0 <= self.stop_at_eval_success <= 1:
             raise ValueError("train.stop_at_eval_success must be a success rate in [0, 1]")
 

@@ -351,7 +351,8 @@ def _periodic_eval(run: _Run, evals: CsvLog) -> float:
     k = cfg.train.eval_episodes
     seed = cfg.seed if cfg.train.eval_seed is None else cfg.train.eval_seed
     summary = evaluate(run.learner.actor, cfg.env, epochs=1, episodes_per_epoch=k,
-                       num_robots=min(k, cfg.eval.num_robots), seed=seed).summary
+                       num_robots=min(k, cfg.eval.num_robots), seed=seed,
+                       first_scenario=cfg.train.eval_first_scenario).summary
     run.window.eval_success = summary["success_rate"]
     counters["eval_s"] += time.perf_counter() - t0
     evals.write({"frames": counters["frames"], "updates": run.learner.td3.updates,
