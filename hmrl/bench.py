@@ -86,7 +86,8 @@ def run_bench(overrides: Sequence[str], out_dir: str | Path, bench: BenchConfig 
               f"({bench.episodes} episodes, {timings[name]} s)", flush=True)
         if bench.trajectories:  # one episode (its own arena) per panel
             policy = load_policy(cfg)
-            for j in range(bench.trajectories):
+            first = cfg.eval.first_scenario
+            for j in range(first, first + bench.trajectories):
                 cells[(name, f"{label}, scenario {j}")] = [run_episode(cfg, policy, j)]
     records = [r for r in load_evaluations(out.parent) if r.path.parent == out]
     for r in records:

@@ -87,7 +87,8 @@ def evaluate_run(cfg, out_dir: str | Path, progress: bool | None = None) -> dict
     result = evaluate(policy, cfg.env, cfg.eval.epochs, cfg.eval.episodes_per_epoch,
                       cfg.eval.num_robots, seed=cfg.seed,
                       progress=cfg.logger.progress_bar if progress is None else progress,
-                      fusion=cfg.fusion if with_human else None, human=cfg.human, ltp=cfg.ltp)
+                      fusion=cfg.fusion if with_human else None, human=cfg.human, ltp=cfg.ltp,
+                      first_scenario=cfg.eval.first_scenario)
     target = Path(cfg.eval.out_dir) if cfg.eval.out_dir else Path(out_dir)
     result.write(target)
     # what produced these numbers (checkpoint, env noise seed, env/fusion/human/LTP settings)

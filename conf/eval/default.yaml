@@ -6,3 +6,4 @@ checkpoint: null
 out_dir: null
 with_human: false
 scripted: null      # or gap_follower: the scripted reference controller
+first_scenario: 0   # scenarios first_scenario + 0, 1, ...: reports use 0; tune on e.g. 100000

@@ -136,7 +136,8 @@ class EvalConfig:
     ``with_human``: the run's operator and fusion take part (H-MCDM policies are evaluated
     alone by default, as in the paper; ``human_only`` always uses the operator).
     ``scripted: gap_follower`` evaluates the scripted reference controller instead of a
-    checkpoint."""
+    checkpoint. ``first_scenario`` shifts the scenario range (reported results use 0; tune
+    on a disjoint range, e.g. 100000)."""
 
     epochs: int = 20
     episodes_per_epoch: int = 50
@@ -145,9 +146,12 @@ class EvalConfig:
     out_dir: str | None = None
     with_human: bool = False
     scripted: str | None = None
+    first_scenario: int = 0
 
     def __post_init__(self) -> None:
         check_positive("eval", self, ("epochs", "episodes_per_epoch", "num_robots"))
+        if self.first_scenario < 0:
+            raise ValueError("eval.first_scenario must be >= 0")
         if self.scripted not in (None, "gap_follower"):
             raise ValueError(f"eval.scripted must be null or gap_follower, got {self.scripted!r}")
 
