@@ -301,3 +301,66 @@ def test_goal_in_reach_ends_a_human_choice_unless_configured(goal_first):
     assert bool(out["ltp", "pressed"][0])
     assert bool(out["ltp", "engaged"][0]) is not goal_first
     assert bool(out["ltp", "human"][0]) is not goal_first
+
+
+def _cast(origin, beams, segments, max_range=10.0):
+    """Ranges of ``beams`` (rad, heading 0) from ``origin`` against wall ``segments``."""
+    out = np.full(len(beams), max_range)
+    for k, a in enumerate(beams.tolist()):
+        d = np.array([math.cos(a), math.sin(a)])
+        for p, q in segments:
+            p, q = np.asarray(p, float), np.asarray(q, float)
+            e = q - p
+            den = d[0] * -e[1] + e[0] * d[1]
+            if abs(den) < 1e-12:
+                continue
+            w = p - origin
+            t = (w[0] * -e[1] + e[0] * w[1]) / den
+            u = (d[0] * w[1] - d[1] * w[0]) / den
+            if t > 0 and 0 <= u <= 1:
+                out[k] = min(out[k], t)
+    return torch.tensor(out[None], dtype=torch.float64)
+
+
+def _segment_distance(point, a, b):
+    """Distance (m) from ``point`` to the segment a-b."""
+    point, a, b = (np.asarray(x, float) for x in (point, a, b))
+    t = np.clip(np.dot(point - a, b - a) / np.dot(b - a, b - a), 0, 1)
+    return float(np.linalg.norm(point - (a + t * (b - a))))
+
+
+BEAMS_181 = torch.linspace(-math.pi / 2, math.pi / 2, 181, dtype=torch.float64)
+ORIGIN = torch.zeros(1, 3, dtype=torch.float64)
+# a wall at x = 3 m with a 0.9 m door (y 0.5 .. 1.4), a far wall at x = 8 m
+DOOR = [((3, -20), (3, 0.5)), ((3, 1.4), (3, 20)), ((8, -6), (8, 6))]
+
+
+def test_opening_points_sit_in_the_door_where_the_papers_graze_the_jamb():
+    from hmrl.ltp import opening_candidates
+
+    ranges = _cast(np.zeros(2), BEAMS_181, DOOR)
+    ours, ok = opening_candidates(ranges, BEAMS_181, ORIGIN, 1.5, 10.0)
+    paper, paper_ok = gap_candidates(ranges, BEAMS_181, ORIGIN, 1.5, 10.0)
+    assert ok.tolist() == paper_ok.tolist() and int(ok.sum()) == 2  # the door's two edges
+    jambs = ((3, 0.5), (3, 1.4))
+    for point in ours[ok].tolist():  # both at the door's centre, 0.45 m from each jamb
+        np.testing.assert_allclose(point, (3.0, 0.95), atol=0.03)
+        # and the straight drive there keeps clear of both jambs (collision at 0.35 m)
+        assert min(_segment_distance(j, (0, 0), point) for j in jambs) > 0.4
+    for point in paper[paper_ok].tolist():  # the paper's: the drive grazes a jamb
+        assert min(_segment_distance(j, (0, 0), point) for j in jambs) < 0.1
+
+
+def test_opening_point_beside_a_free_edge_and_none_in_a_dead_end():
+    from hmrl.ltp import opening_candidates
+
+    # a wall ending at (2, 0) with nothing beyond it: 1 m beside the end, into the gap
+    ranges = _cast(np.zeros(2), BEAMS_181, [((2, -20), (2, 0))])
+    xy, ok = opening_candidates(ranges, BEAMS_181, ORIGIN, 1.5, 10.0, max_offset=1.0)
+    assert int(ok.sum()) == 1
+    np.testing.assert_allclose(xy[ok][0].tolist(), (2.0, 1.0), atol=0.05)
+    # inside a closed U (a dead end) no gap, so no point, with either placement
+    dead_end = [((-1, -1), (2, -1)), ((2, -1), (2, 1)), ((2, 1), (-1, 1))]
+    ranges = _cast(np.zeros(2), BEAMS_181, dead_end)
+    assert not opening_candidates(ranges, BEAMS_181, ORIGIN, 1.5, 10.0)[1].any()
+    assert not gap_candidates(ranges, BEAMS_181, ORIGIN, 1.5, 10.0)[1].any()

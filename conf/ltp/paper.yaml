@@ -6,6 +6,8 @@ close_radius: 1.5                 # l_c m
 far_angle: 0.5235987755982988     # beta = pi/6 rad
 far_radius: 2.5                   # l_r m
 gap_threshold: 1.5                # d m
+gap_target: edge_midpoint         # the paper's gap point; opening: in the opening (docs/ltp.md)
+opening_offset: 1.0               # m, the most an opening point lies from the gap's near edge
 sector_stride: 10                 # beams (10 deg with 180 beams)
 depth: 1.0                        # points at l_c / l_r on the bisector
 capacity: 400

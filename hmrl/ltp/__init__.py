@@ -1,7 +1,13 @@
 """Local target points (paper Sec. 3.2): candidates from the scan, the SLTP memory, the
 heuristic of Eqs. (6)-(8), and the :class:`LTPGoal` transform that substitutes the goal."""
 
-from hmrl.ltp.candidates import endpoints, gap_candidates, sector_candidates, sector_windows
+from hmrl.ltp.candidates import (
+    endpoints,
+    gap_candidates,
+    opening_candidates,
+    sector_candidates,
+    sector_windows,
+)
 from hmrl.ltp.config import LTPConfig
 from hmrl.ltp.heuristic import goal_in_sight, ltp_scores, rank_candidates
 from hmrl.ltp.memory import LTPMemory, insert_points, within
@@ -14,6 +20,7 @@ __all__ = [
     "add_ltp",
     "endpoints",
     "gap_candidates",
+    "opening_candidates",
     "goal_in_sight",
     "insert_points",
     "ltp_scores",

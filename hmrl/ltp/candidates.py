@@ -10,7 +10,8 @@ Rules (Table 1 values are the config defaults):
 2. *free long-range sector*: no return within ``l_r`` = 2.5 m over ``beta`` = pi/6 -> a point
    on its bisector;
 3. *gap*: consecutive readings differing by more than ``d`` = 1.5 m -> a point at the centre
-   of the gap, i.e. the midpoint of the two beams' end points.
+   of the gap, i.e. the midpoint of the two beams' end points (:func:`gap_candidates`, the
+   paper); or in the opening beside the gap's near edge (:func:`opening_candidates`).
 
 Sectors slide over the scan by ``stride`` beams; the last window is aligned with the scan's
 left edge, so sectors touching either edge are always tested. A rule-1/2 point lies at
@@ -24,7 +25,8 @@ import math
 
 import torch
 
-__all__ = ["endpoints", "gap_candidates", "sector_candidates", "sector_windows"]
+__all__ = ["endpoints", "gap_candidates", "opening_candidates", "sector_candidates",
+           "sector_windows"]
 
 
 def endpoints(ranges: torch.Tensor, beam_angles: torch.Tensor, pose: torch.Tensor
@@ -79,3 +81,44 @@ def gap_candidates(ranges: torch.Tensor, beam_angles: torch.Tensor, pose: torch.
     ends = endpoints(capped, beam_angles, pose)
     valid = (capped[..., 1:] - capped[..., :-1]).abs() > threshold
     return 0.5 * (ends[..., 1:, :] + ends[..., :-1, :]), valid
+
+
+def opening_candidates(ranges: torch.Tensor, beam_angles: torch.Tensor, pose: torch.Tensor,
+                       threshold: float, max_range: float, max_offset: float = 1.0
+                       ) -> tuple[torch.Tensor, torch.Tensor]:
+    """Rule 3 with the point placed *in the opening* a gap reveals.
+
+    The paper's gap point (:func:`gap_candidates`) lies half-way between the near and the far
+    end point, on the line that grazes the near edge (a door jamb, a box corner): driving to
+    it clips that edge. Here the point starts at the near edge ``J`` (the shorter reading's
+    end point) and moves towards ``O``, the nearest return on the gap's far side (the other
+    jamb of a door), by ``min(|JO| / 2, max_offset)`` m: the centre of a door, or
+    ``max_offset`` beside a free-standing edge. With no return on the far side it moves
+    ``max_offset`` perpendicular to the near beam, into the gap. Gaps as in
+    :func:`gap_candidates` (readings capped at ``max_range``). Returns ``xy`` ``[N, B-1, 2]``
+    (world frame, m) and ``valid`` ``[N, B-1]``.
+    """
+    capped = ranges.clamp(max=max_range)
+    ends = endpoints(capped, beam_angles, pose)  # [N, B, 2]
+    num_beams = ranges.shape[-1]
+    before, after = capped[..., :-1], capped[..., 1:]
+    valid = (after - before).abs() > threshold
+    near_first = before < after  # the opening lies towards higher beam indices (left)
+    jamb = torch.where(near_first[..., None], ends[..., :-1, :], ends[..., 1:, :])
+    gap = torch.arange(num_beams - 1)[:, None]
+    beam = torch.arange(num_beams)[None, :]
+    far_side = torch.where(near_first[..., None], beam > gap, beam <= gap)  # [N, G, B]
+    returns = (ranges < max_range - 1e-3)[..., None, :]
+    dist = torch.cdist(jamb, ends).masked_fill(~(far_side & returns), torch.inf)
+    width, nearest = dist.min(-1)  # [N, G]
+    other = torch.gather(ends, -2, nearest[..., None].expand(*nearest.shape, 2))
+    bounded = torch.isfinite(width)
+    towards = (other - jamb) / torch.where(bounded, width, 1.0)[..., None]
+    # unbounded: perpendicular to the near beam, turned towards the far side
+    angle = pose[..., 2:3] + torch.where(near_first, beam_angles[:-1], beam_angles[1:])
+    side = torch.where(near_first, 1.0, -1.0)
+    perpendicular = torch.stack((-side * torch.sin(angle), side * torch.cos(angle)), -1)
+    towards = torch.where(bounded[..., None], towards, perpendicular)
+    offset = torch.where(bounded, (0.5 * width).clamp(max=max_offset),
+                         torch.full_like(width, max_offset))
+    return jamb + offset[..., None] * towards, valid

@@ -14,7 +14,10 @@ class LTPConfig:
     LTPs at all (``ltp=none`` / ``ltp=paper`` in Hydra).
 
     Extraction: ``close_angle``/``close_radius`` (alpha, l_c), ``far_angle``/``far_radius``
-    (beta, l_r), ``gap_threshold`` (d), sliding ``sector_stride`` (beams) and ``depth`` (where
+    (beta, l_r), ``gap_threshold`` (d), ``gap_target`` (``edge_midpoint``: the paper's
+    midpoint of the two end points; ``opening``: in the opening beside the near edge, at
+    most ``opening_offset`` m from it, :func:`~hmrl.ltp.candidates.opening_candidates`),
+    sliding ``sector_stride`` (beams) and ``depth`` (where
     on the bisector, as a fraction of the sector radius). Memory: ``capacity``,
     ``dedup_radius``, ``reach_radius`` (visited), ``obstacle_clearance`` (removed when a
     return is this close), ``step_budget`` (steps a selected point may take before it counts
@@ -34,6 +37,8 @@ class LTPConfig:
     far_angle: float = math.pi / 6
     far_radius: float = 2.5
     gap_threshold: float = 1.5
+    gap_target: str = "edge_midpoint"
+    opening_offset: float = 1.0
     sector_stride: int = 10
     depth: float = 1.0
     capacity: int = 400
@@ -55,7 +60,7 @@ class LTPConfig:
     def __post_init__(self) -> None:
         positive = ("close_angle", "close_radius", "far_angle", "far_radius", "gap_threshold",
                     "sector_stride", "depth", "capacity", "dedup_radius", "reach_radius",
-                    "step_budget", "obstacle_radius", "top_k")
+                    "step_budget", "obstacle_radius", "top_k", "opening_offset")
         for name in positive:
             if not getattr(self, name) > 0:
                 raise ValueError(f"ltp.{name} must be > 0, got {getattr(self, name)}")
@@ -63,6 +68,9 @@ class LTPConfig:
                      "near_distance", "switch_margin"):
             if getattr(self, name) < 0:
                 raise ValueError(f"ltp.{name} must be >= 0, got {getattr(self, name)}")
+        if self.gap_target not in ("edge_midpoint", "opening"):
+            raise ValueError(f"ltp.gap_target must be edge_midpoint or opening, got "
+                             f"{self.gap_target!r}")
         if self.top_k > self.capacity:
             raise ValueError(f"ltp.top_k ({self.top_k}) exceeds ltp.capacity ({self.capacity})")
         if self.close_angle > math.pi or self.far_angle > math.pi:

@@ -33,7 +33,12 @@ from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import Transform
 
 from hmrl.geometry import goal_polar
-from hmrl.ltp.candidates import endpoints, gap_candidates, sector_candidates
+from hmrl.ltp.candidates import (
+    endpoints,
+    gap_candidates,
+    opening_candidates,
+    sector_candidates,
+)
 from hmrl.ltp.config import LTPConfig
 from hmrl.ltp.heuristic import goal_in_sight, ltp_scores, rank_candidates
 from hmrl.ltp.memory import LTPMemory, insert_points, nearest_distance, within
@@ -133,7 +138,9 @@ class LTPGoal(Transform):
                                    cfg.sector_stride, cfg.depth),
                  sector_candidates(ranges, beams, pose, cfg.far_angle, cfg.far_radius,
                                    cfg.sector_stride, cfg.depth),
-                 gap_candidates(ranges, beams, pose, cfg.gap_threshold, max_range)]
+                 opening_candidates(ranges, beams, pose, cfg.gap_threshold, max_range,
+                                    cfg.opening_offset) if cfg.gap_target == "opening"
+                 else gap_candidates(ranges, beams, pose, cfg.gap_threshold, max_range)]
         new_xy = torch.cat([p[0] for p in parts], 1)
         new_ok = torch.cat([p[1] for p in parts], 1)
         new_xy, new_ok = _compact(new_xy, new_ok)
