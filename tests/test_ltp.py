@@ -146,10 +146,12 @@ def ltp_env(arena, start, goal, n=1, config=None):
     return env, transform
 
 
-@pytest.mark.parametrize("n", [1, 8])
-def test_transform_at_reset_and_shapes(n):
+@pytest.mark.parametrize(("n", "gap_target"), [(1, "edge_midpoint"), (8, "edge_midpoint"),
+                                               (8, "opening")])
+def test_transform_at_reset_and_shapes(n, gap_target):
     arena = make_arena(boxes=[(2.0, 0.0, 0.1, 1.0, 0.0)], half=6.0)
-    env, _ = ltp_env(arena, (-3.0, 0.0, 0.0), (4.0, 0.0), n=n)
+    env, _ = ltp_env(arena, (-3.0, 0.0, 0.0), (4.0, 0.0), n=n,
+                     config=LTPConfig(gap_target=gap_target))
     for td in (env.reset(), env.rand_step(env.reset())["next"]):
         ltp = td["ltp"]
         assert ltp["candidates"].shape == (n, 10, 2) and ltp["scores"].shape == (n, 10)
@@ -364,3 +366,8 @@ def test_opening_point_beside_a_free_edge_and_none_in_a_dead_end():
     ranges = _cast(np.zeros(2), BEAMS_181, dead_end)
     assert not opening_candidates(ranges, BEAMS_181, ORIGIN, 1.5, 10.0)[1].any()
     assert not gap_candidates(ranges, BEAMS_181, ORIGIN, 1.5, 10.0)[1].any()
+
+
+def test_unknown_gap_target_is_refused():
+    with pytest.raises(ValueError, match="gap_target"):
+        LTPConfig(gap_target="centre")
