@@ -134,9 +134,12 @@ def seed_success(results: str | Path, labels: list[str], out: str | Path,
                  arenas: list[str] | None = None) -> tuple[Path, Path]:
     """Success rate of every training seed (dots) with the mean and its 95 % interval (bar),
     one panel per arena, from the ``<label>_seed<k>/eval_<arena>/`` folders of ``results``."""
-    from hmrl.reporting import aggregate, load_evaluations
+    from hmrl.reporting import aggregate, load_evaluations, resolve_labels
 
-    records = [r for r in load_evaluations(results) if r.label in labels]
+    records = load_evaluations(results)
+    # labels, or experiment names (config.json) standing for their runs' labels
+    labels = [label for name in labels for label in resolve_labels(records, name)] or labels
+    records = [r for r in records if r.label in labels]
     arenas = arenas or sorted({r.arena for r in records})
     if not records:
         raise ValueError(f"no evaluations of {labels} under {results}")

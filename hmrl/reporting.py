@@ -26,9 +26,11 @@ __all__ = [
     "load_evaluations",
     "markdown_table",
     "mean_ci",
+    "pair_labels",
     "paired_comparison",
     "paired_table",
     "read_csv",
+    "resolve_labels",
     "sign_test",
     "suite_table",
     "training_table",
@@ -109,6 +111,7 @@ class EvalRecord:
     arena: str
     path: Path
     summary: dict
+    experiment: str | None = None  # the config's ``name`` (eval_config.json / config.json)
 
 
 def load_evaluations(results: str | Path) -> list[EvalRecord]:
@@ -125,8 +128,53 @@ def load_evaluations(results: str | Path) -> list[EvalRecord]:
         for key in ("episodes", "success_rate", "collision_rate"):
             if key not in data:
                 raise ValueError(f"{summary}: missing {key!r}")
-        records.append(EvalRecord(label, seed, arena, summary.parent, data))
+        config = _run_config(summary.parent)
+        if seed is None and isinstance(config.get("seed"), int):
+            seed = config["seed"]
+        records.append(EvalRecord(label, seed, arena, summary.parent, data, config.get("name")))
     return records
+
+
+def _run_config(eval_dir: Path) -> dict:
+    """What an evaluation ran: its ``eval_config.json``, else its run's ``config.json``."""
+    for path in (eval_dir / "eval_config.json", eval_dir.parent / "config.json"):
+        if path.exists():
+            try:
+                return json.loads(path.read_text())
+            except json.JSONDecodeError:
+                return {}
+    return {}
+
+
+def resolve_labels(records: list[EvalRecord], wanted: str) -> list[str]:
+    """The labels a name means: itself when it is a label, else the labels of every run
+    whose experiment (the ``name`` in its config) it is — a sweep with extra overrides
+    (``train=smoke``) names its folders ``<experiment>_<overrides>_seed<k>``."""
+    if any(r.label == wanted for r in records):
+        return [wanted]
+    return sorted({r.label for r in records if r.experiment == wanted})
+
+
+def pair_labels(records: list[EvalRecord], a: str, b: str) -> list[tuple[str, str]]:
+    """The label pairs that ``--paired A:B`` compares: the labels themselves, or, by
+    experiment name, each variant of A with the variant of B that has the same overrides
+    (the same folder suffix after the experiment's name)."""
+    found = {name: resolve_labels(records, name) for name in (a, b)}
+    for name, labels in found.items():
+        if not labels:
+            raise ValueError(f"no evaluation labelled {name!r} or of experiment {name!r}")
+    if len(found[a]) == len(found[b]) == 1:
+        return [(found[a][0], found[b][0])]
+
+    def suffix(label: str, name: str) -> str:
+        return label[len(name):] if label.startswith(name) else label
+
+    of_b = {suffix(label, b): label for label in found[b]}
+    pairs = [(label, of_b[suffix(label, a)]) for label in found[a] if suffix(label, a) in of_b]
+    if not pairs:
+        raise ValueError(f"{a!r} ({', '.join(found[a])}) and {b!r} ({', '.join(found[b])}) "
+                         "have no variant in common")
+    return pairs
 
 
 @dataclass

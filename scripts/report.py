@@ -26,8 +26,10 @@ def main(argv: list[str] | None = None) -> int:
         aggregate,
         load_evaluations,
         markdown_table,
+        pair_labels,
         paired_comparison,
         paired_table,
+        resolve_labels,
         suite_table,
         training_table,
         write_between_markers,
@@ -64,8 +66,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.seed is not None:
         records = [r for r in records if r.seed is None or r.seed in args.seed]
     rows = aggregate(records)
-    if args.label:
-        order = {label: i for i, label in enumerate(args.label)}
+    if args.label:  # labels, or experiment names (config.json) standing for their runs
+        wanted = [label for name in args.label for label in resolve_labels(records, name)]
+        order = {label: i for i, label in enumerate(wanted)}
         rows = sorted((r for r in rows if r.label in order),
                       key=lambda r: (r.arena, order[r.label]))
     if args.suite:
@@ -80,14 +83,15 @@ def main(argv: list[str] | None = None) -> int:
         a, sep, b = spec.partition(":")
         if not (sep and a and b):
             parser.error(f"--paired wants LABEL_A:LABEL_B, got {spec!r}")
-        # without --arena: every arena where both labels have a common seed
-        of_b = {(r.seed, r.arena) for r in records if r.label == b}
-        arenas = args.arena or sorted(
-            {r.arena for r in records if r.label == a and (r.seed, r.arena) in of_b})
         try:
-            if not arenas:
-                raise ValueError(f"no arena where both {a!r} and {b!r} share a seed")
-            pairs += [paired_comparison(records, a, b, arena) for arena in arenas]
+            for la, lb in pair_labels(records, a, b):
+                # without --arena: every arena where both labels have a common seed
+                of_b = {(r.seed, r.arena) for r in records if r.label == lb}
+                arenas = args.arena or sorted(
+                    {r.arena for r in records if r.label == la and (r.seed, r.arena) in of_b})
+                if not arenas:
+                    raise ValueError(f"no arena where both {la!r} and {lb!r} share a seed")
+                pairs += [paired_comparison(records, la, lb, arena) for arena in arenas]
         except ValueError as err:
             print(f"report: --paired {spec}: {err}", file=sys.stderr)
             return 1

@@ -199,3 +199,47 @@ def test_training_table_reads_summaries_and_logs(tmp_path):
     assert "| hm | 0 | 3,000 | 700 | 12 | 1.5 | 0.75 | 30 |" in table  # mean(0.4, 0.2)
     assert "| hm | 1 | 3,000 | 700 | 13 | 1.5 | 0.75 |  |" in table  # no human: blank
     assert training_table(tmp_path, ["other"]).count("\n") == 2  # header only
+
+
+def _named_eval(folder: Path, name: str, seed: int, outcomes: list[str]) -> None:
+    fake_eval(folder, outcomes)
+    (folder / "eval_config.json").write_text(json.dumps({"name": name, "seed": seed}))
+
+
+def test_runs_are_found_by_their_experiment_name_whatever_the_folder_suffix(tmp_path, capsys):
+    """A sweep with an extra override names its folders <name>_<overrides>_seed<k>: --paired
+    and --label still take the experiments' names (from the runs' configs)."""
+    import importlib.util
+
+    from hmrl.plots import seed_success
+    from hmrl.reporting import pair_labels
+
+    s, c = "success", "collision"
+    for seed in (0, 1):
+        _named_eval(tmp_path / f"hmcdm_300k_train=smoke_seed{seed}/eval_trap", "hmcdm_300k",
+                    seed, [s, s, c, s])
+        _named_eval(tmp_path / f"basic_drl_300k_train=smoke_seed{seed}/eval_trap",
+                    "basic_drl_300k", seed, [s, c, c, s])
+    records = load_evaluations(tmp_path)
+    assert pair_labels(records, "hmcdm_300k", "basic_drl_300k") == [
+        ("hmcdm_300k_train=smoke", "basic_drl_300k_train=smoke")]
+    spec = importlib.util.spec_from_file_location("report", ROOT / "scripts/report.py")
+    report = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(report)
+    assert report.main(["--results", str(tmp_path), "--paired", "hmcdm_300k:basic_drl_300k",
+                        "--paired-only"]) == 0
+    assert "| hmcdm_300k_train=smoke vs basic_drl_300k_train=smoke | trap | 2 | 8 |" in \
+        capsys.readouterr().out
+    assert report.main(["--results", str(tmp_path), "--label", "basic_drl_300k"]) == 0
+    table = capsys.readouterr().out
+    assert "basic_drl_300k_train=smoke" in table and "hmcdm_300k_train" not in table
+    png, _ = seed_success(tmp_path, ["hmcdm_300k", "basic_drl_300k"], tmp_path / "seeds")
+    assert png.exists()
+    # two variants of one, one of the other: nothing in common, said by name
+    _named_eval(tmp_path / "hmcdm_300k_fusion.w_m=0.25_seed0/eval_trap", "hmcdm_300k", 0,
+                [s, s, s, s])
+    _named_eval(tmp_path / "basic_drl_300k_seed0/eval_trap", "basic_drl_300k", 0, [s, s, s, c])
+    with pytest.raises(ValueError, match="no evaluation labelled 'ltp_drl'"):
+        pair_labels(load_evaluations(tmp_path), "ltp_drl", "basic_drl_300k")
+    with pytest.raises(ValueError, match="no variant in common"):  # the exact label wins
+        pair_labels(load_evaluations(tmp_path), "hmcdm_300k", "basic_drl_300k")
