@@ -75,7 +75,8 @@ def main(argv: list[str] | None = None) -> None:
     print()
     print(markdown_table(rows))
     figures = epoch_metrics({label: args.out / label / f"eval_{args.env}"
-                             for label in MODELS}, args.out / "epochs")
+                             for label in MODELS}, args.out / "epochs",
+                            title=f"demo, env={args.env}")
     trajectory = _trajectory(args)
     print("figures:", *figures, *trajectory)
     if args.suite_episodes:

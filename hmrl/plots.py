@@ -105,27 +105,37 @@ def episode_returns(evals: dict[str, Folders], out: str | Path, alpha: float = 0
     return _save(fig, out)
 
 
-def epoch_metrics(evals: dict[str, Folders], out: str | Path, alpha: float = 0.3
+def epoch_metrics(evals: dict[str, Folders], out: str | Path, alpha: float = 0.3,
+                  title: str | None = None, min_epochs_to_smooth: int = 10
                   ) -> tuple[Path, Path]:
     """Figs. 10/13 from ``epochs.csv``: (a) box plot of per-epoch success rate (the epochs of
     all seeds of a label pooled), (b-d) per-epoch successes, collisions and local-optimum
-    episodes (EMA; mean over seeds)."""
+    episodes (mean over seeds; EMA with ``alpha`` only from ``min_epochs_to_smooth`` epochs
+    on, raw below). ``title`` (e.g. the arena) heads the figure with the protocol."""
     data = {label: [read_csv(f / "epochs.csv") for f in _folders(folders)]
             for label, folders in evals.items()}
-    fig, axes = plt.subplots(1, 4, figsize=(16, 3.8))
+    first = next(rows for runs in data.values() for rows in runs)
+    epochs, per_epoch = len(first), int(first[0]["episodes"])
+    smooth = epochs >= min_epochs_to_smooth
+    fig, axes = plt.subplots(1, 4, figsize=(16, 4.2))
     axes[0].boxplot([[r["success_rate"] for rows in runs for r in rows]
                      for runs in data.values()])
     axes[0].set_xticks(range(1, len(data) + 1), list(data), rotation=30, ha="right")
     axes[0].set_title("(a) success rate per epoch")
-    for ax, key, title in zip(axes[1:], ("successes", "collisions", "local_optima"),
-                              ("(b) successes", "(c) collisions", "(d) local optima"),
-                              strict=True):
+    axes[0].set_ylabel("success rate (fraction of an epoch)")
+    for ax, key, name in zip(axes[1:], ("successes", "collisions", "local_optima"),
+                             ("(b) successes", "(c) collisions", "(d) local optima"),
+                             strict=True):
         for label, runs in data.items():
-            _seed_curves(ax, label, [([r["epoch"] for r in rows], ema([r[key] for r in rows],
-                                                                         alpha))
-                                     for rows in runs])
-        ax.set_title(f"{title} per epoch (EMA)")
+            _seed_curves(ax, label, [([r["epoch"] for r in rows],
+                                      ema([r[key] for r in rows], alpha) if smooth
+                                      else [r[key] for r in rows]) for rows in runs])
+        ax.set_title(f"{name} per epoch" + (f" (EMA {alpha})" if smooth else ""))
         ax.set_xlabel("epoch")
+        ax.set_ylabel(f"episodes (of {per_epoch})")
+    fig.suptitle(f"{title + ': ' if title else ''}{epochs} epochs x {per_epoch} episodes, "
+                 "mean over seeds")
+    fig.tight_layout()
     axes[1].legend()
     return _save(fig, out)
 

@@ -59,6 +59,8 @@ def main(argv: list[str] | None = None) -> int:
         p = sub.add_parser(name)
         p.add_argument("runs", nargs="+", help="LABEL=PATH")
         p.add_argument("--out", required=True, help="output path without extension")
+        if name == "epochs":
+            p.add_argument("--title", default=None, help="e.g. the arena")
     p = sub.add_parser("trajectory")
     p.add_argument("--checkpoint", required=True)
     p.add_argument("--scenario", type=int, default=0)
@@ -82,8 +84,10 @@ def main(argv: list[str] | None = None) -> int:
     if args.figure == "seeds":
         print(*plots.seed_success(args.results, args.label, args.out, args.arena))
         return 0
-    fn = {"training": plots.training_curves, "returns": plots.episode_returns,
-          "epochs": plots.epoch_metrics}[args.figure]
+    if args.figure == "epochs":
+        print(*plots.epoch_metrics(_pairs(args.runs), args.out, title=args.title))
+        return 0
+    fn = {"training": plots.training_curves, "returns": plots.episode_returns}[args.figure]
     print(*fn(_pairs(args.runs), args.out))
     return 0
 
