@@ -247,3 +247,43 @@ def test_training_stops_at_the_first_evaluation_reaching_its_target(tmp_path, ca
     assert summary["frames"] == 40
     assert [float(r["success_rate"]) for r in _evals(tmp_path)] == [1.0]
     assert "evaluation success 1.00 >= 0.9" in capsys.readouterr().out
+
+
+def test_ltp_drl_train_continues_a_policy_and_stores_the_ltp_goal(tmp_path):
+    """Algorithm 2: starts from a trained actor (frozen here for the whole run, so the final
+    actor is the given one), and the transitions it stores see the LTP in force as the goal."""
+    from torchrl.collectors import Collector
+
+    from hmrl.geometry import goal_polar
+    from hmrl.training.loop import _Run
+
+    source = tmp_path / "hmcdm"
+    train(compose_run(*TINY), source)
+    run_args = [*TINY, "experiment=ltp_drl_train", f"train.init_from={source / 'actor.pt'}",
+                "train.total_frames=200", "train.actor_freeze_frames=1000",
+                "train.eval_episodes=0", "train.torch_threads=1"]
+    summary = train(compose_run(*run_args), tmp_path / "continued")
+    assert summary["updates"] > 0
+    before = load_checkpoint(source / "actor.pt")["actor"]
+    after = load_checkpoint(tmp_path / "continued" / "actor.pt")["actor"]
+    assert all(torch.equal(before[k], after[k]) for k in before)
+
+    run = _Run(compose_run(*run_args), tmp_path / "wiring")
+    collector = Collector(run.stack.env, run.policy, frames_per_batch=80, total_frames=80)
+    data = next(iter(collector))
+    collector.shutdown()
+    assert data["ltp", "engaged"].any()  # some steps drove to an LTP, not to the goal
+    torch.testing.assert_close(data["observation"][..., 20:22],
+                               goal_polar(data["pose"], data["ltp", "selected"]))
+    run.learner.observe(data)
+    stored = run.learner.buffer[:]
+    torch.testing.assert_close(stored["observation"], data.reshape(-1)["observation"])
+
+
+def test_init_from_refuses_a_policy_of_other_widths(tmp_path):
+    source = tmp_path / "src"
+    train(compose_run(*TINY), source)
+    cfg = compose_run(*TINY, f"train.init_from={source / 'actor.pt'}",
+                      "model.actor_widths=[16,16]")
+    with pytest.raises(ValueError, match="actor_widths"):
+        train(cfg, tmp_path / "dst")

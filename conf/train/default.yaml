@@ -10,6 +10,8 @@ eval_every_minutes: 0      # also evaluate every this many minutes of training t
 eval_seed: null            # the evaluations' noise seed; null: the run's seed
 eval_first_scenario: 0     # their scenarios: evaluation scenarios from this index on
 stop_at_eval_success: 0    # > 0: stop at the first periodic evaluation reaching this success
+init_from: null            # a last.pt or actor.pt to start from (Algorithm 2: ltp_drl_train)
+actor_freeze_frames: 0     # no actor updates for this many frames (fresh critics learn first)
 checkpoint_every_frames: 25000
 save_buffer: false         # true: the replay buffer is dumped with each checkpoint
 torch_threads: 1

@@ -10,6 +10,8 @@ eval_every_minutes: 0
 eval_seed: null
 eval_first_scenario: 0
 stop_at_eval_success: 0
+init_from: null
+actor_freeze_frames: 0
 checkpoint_every_frames: 200
 save_buffer: false
 torch_threads: 1

@@ -91,6 +91,11 @@ class TrainConfig:
     use 0, 1, ...; a large offset keeps a tuning criterion off them). Training time
     (what ``max_wall_minutes`` bounds) excludes these evaluations. ``stop_at_eval_success``
     > 0 ends the run at the first periodic evaluation that reaches it.
+    ``init_from``: start from a trained policy instead of from scratch (Algorithm 2 goes on
+    training the H-MCDM policy): a run's ``checkpoints/last.pt`` (actor, twin critics, their
+    targets and both optimisers) or an ``actor.pt`` (the actor and its target; the critics
+    start fresh). ``actor_freeze_frames``: no actor step for that many frames, so that fresh
+    critics learn the given policy's values before they steer it.
     ``min_start_goal_distance`` (m), if set, replaces the env's for the *training* episodes
     only (nearer goals give early successes); evaluation always uses the env config."""
 
@@ -105,6 +110,8 @@ class TrainConfig:
     eval_seed: int | None = None
     eval_first_scenario: int = 0
     stop_at_eval_success: float = 0.0
+    init_from: str | None = None
+    actor_freeze_frames: int = 0
     checkpoint_every_frames: int = 25_000
     save_buffer: bool = False
     torch_threads: int = 1
@@ -125,6 +132,8 @@ class TrainConfig:
             raise ValueError("train.eval_every_frames, eval_every_minutes, eval_episodes, "
                              "eval_first_scenario, max_wall_minutes and max_episodes must be "
                              ">= 0")
+        if self.actor_freeze_frames < 0:
+            raise ValueError("train.actor_freeze_frames must be >= 0")
         if not 0 <= self.stop_at_eval_success <= 1:
             raise ValueError("train.stop_at_eval_success must be a success rate in [0, 1]")
 

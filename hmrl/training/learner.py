@@ -34,8 +34,10 @@ class Learner:
     """
 
     def __init__(self, action_spec, state_dim: int, model: ModelConfig, algo: AlgoConfig,
-                 scratch_dir: str | None = None, weight=None) -> None:
+                 scratch_dir: str | None = None, weight=None,
+                 actor_freeze_frames: int = 0) -> None:
         self.algo = algo
+        self.actor_freeze_frames = actor_freeze_frames
         self.td3: TD3 = make_td3(action_spec, model, algo, state_dim=state_dim)
         self.exploration, self.noise = make_exploration_policy(self.td3.actor, action_spec,
                                                                algo)
@@ -72,9 +74,11 @@ class Learner:
         return int(self._debt)
 
     def update(self) -> dict[str, float]:
-        """One TD3 update on a uniform batch (the actor every ``policy_delay``-th)."""
+        """One TD3 update on a uniform batch (the actor every ``policy_delay``-th, once
+        ``actor_freeze_frames`` have passed)."""
         self._debt = max(0.0, self._debt - 1)
-        return td3_update(self.td3, self.buffer.sample(), self.algo.policy_delay)
+        return td3_update(self.td3, self.buffer.sample(), self.algo.policy_delay,
+                          update_actor=self.frames >= self.actor_freeze_frames)
 
     def state_dict(self) -> dict:
         return {"td3": self.td3.state_dict(), "noise": self.noise.state_dict(),

@@ -160,7 +160,14 @@ class _Run:
         self.learner = Learner(env.action_spec_unbatched,
                                env.observation_spec["observation"].shape[-1], cfg.model,
                                cfg.algo, scratch_dir=str(run_dir / "buffer"),
-                               weight=self.stack.weight)
+                               weight=self.stack.weight,
+                               actor_freeze_frames=cfg.train.actor_freeze_frames)
+        if cfg.train.init_from and not cfg.resume:  # a resume has its own state
+            from hmrl.training.td3 import warm_start
+
+            what = warm_start(self.learner.td3, load_checkpoint(cfg.train.init_from),
+                              cfg.model, cfg.train.init_from)
+            print(f"started from {cfg.train.init_from}: {what}")
         self.policy = self.stack.policy(RandomWarmup(
             self.learner.exploration, env.action_spec_unbatched, cfg.algo.init_random_frames))
         tc = cfg.train
@@ -344,14 +351,15 @@ def _collect_and_learn(run: _Run, collector, log: MetricsLog, evals: CsvLog, bar
 
 def _periodic_eval(run: _Run, evals: CsvLog) -> float:
     """``train.eval_episodes`` deterministic episodes on fixed scenarios (``train.eval_seed``)
-    with the current actor; one row in ``evals.csv``, the success rate in the next log row.
+    with the current actor (and the run's LTPs, without a human); one row in ``evals.csv``,
+    the success rate in the next log row.
     Its time counts in ``eval_s``, not in the training time."""
     cfg, counters = run.cfg, run.counters
     train_s, t0 = run.train_s, time.perf_counter()
     k = cfg.train.eval_episodes
     seed = cfg.seed if cfg.train.eval_seed is None else cfg.train.eval_seed
     summary = evaluate(run.learner.actor, cfg.env, epochs=1, episodes_per_epoch=k,
-                       num_robots=min(k, cfg.eval.num_robots), seed=seed,
+                       num_robots=min(k, cfg.eval.num_robots), seed=seed, ltp=cfg.ltp,
                        first_scenario=cfg.train.eval_first_scenario).summary
     run.window.eval_success = summary["success_rate"]
     counters["eval_s"] += time.perf_counter() - t0

@@ -30,6 +30,7 @@ __all__ = [
     "make_replay_buffer",
     "make_td3",
     "td3_update",
+    "warm_start",
 ]
 
 #: What one transition in the replay buffer holds ("action" is what the env executed).
@@ -167,8 +168,10 @@ def make_td3(action_spec: TensorSpec, model: ModelConfig, algo: AlgoConfig,
     )
 
 
-def td3_update(td3: TD3, batch: TensorDictBase, policy_delay: int = 2) -> dict[str, float]:
-    """One critic step; every ``policy_delay``-th call also an actor step and a target update.
+def td3_update(td3: TD3, batch: TensorDictBase, policy_delay: int = 2,
+               update_actor: bool = True) -> dict[str, float]:
+    """One critic step; every ``policy_delay``-th call also an actor step (unless
+    ``update_actor`` is False: a frozen actor) and a target update.
 
     Returns the critic loss and the mean / max Q of the batch (the paper's Fig. 8 quantities),
     plus the actor loss when the actor was updated.
@@ -182,12 +185,13 @@ def td3_update(td3: TD3, batch: TensorDictBase, policy_delay: int = 2) -> dict[s
     metrics = {"loss_qvalue": float(q_loss.detach()), "q_mean": float(pred.mean()),
                "q_max": float(pred.max())}
     if td3.updates % policy_delay == 0:
-        actor_loss, _ = td3.loss.actor_loss(batch)
-        td3.actor_optimizer.zero_grad(set_to_none=True)
-        actor_loss.backward()
-        td3.actor_optimizer.step()
+        if update_actor:
+            actor_loss, _ = td3.loss.actor_loss(batch)
+            td3.actor_optimizer.zero_grad(set_to_none=True)
+            actor_loss.backward()
+            td3.actor_optimizer.step()
+            metrics["loss_actor"] = float(actor_loss.detach())
         td3.target_updater.step()
-        metrics["loss_actor"] = float(actor_loss.detach())
     return metrics
 
 
@@ -219,3 +223,28 @@ def make_replay_buffer(algo: AlgoConfig, scratch_dir: str | None = None
         storage = LazyTensorStorage(algo.buffer_size)
     return TensorDictReplayBuffer(storage=storage, sampler=RandomSampler(),
                                   batch_size=algo.batch_size)
+
+
+def warm_start(td3: TD3, state: dict, model: ModelConfig, source: str) -> str:
+    """Load a trained policy into a fresh learner (``train.init_from``): from a training
+    checkpoint's ``learner`` the whole TD3 state (actor, critics, targets, optimisers, update
+    count); from an ``actor.pt`` the actor, copied into its target too. The networks must have
+    the widths of ``model``. Returns what was loaded."""
+    saved = state.get("config", {}).get("model", {})
+    for key in ("actor_widths", "critic_widths"):
+        if key in saved and tuple(saved[key]) != tuple(getattr(model, key)):
+            raise ValueError(f"train.init_from={source}: its model.{key} is {saved[key]}, "
+                             f"this run's is {list(getattr(model, key))}; set model to match")
+    if "learner" in state:
+        td3.load_state_dict(state["learner"]["td3"])
+        return "actor, critics, targets and optimisers"
+    if "actor" not in state:
+        raise ValueError(f"train.init_from={source}: neither a training checkpoint nor an "
+                         "actor.pt")
+    td3.actor.load_state_dict(state["actor"])
+    loss = td3.loss
+    with torch.no_grad():
+        for target, online in zip(loss.target_actor_network_params.values(True, True),
+                                  loss.actor_network_params.values(True, True), strict=True):
+            target.copy_(online)
+    return "actor (critics fresh)"

@@ -1,0 +1,25 @@
+# @package _global_
+# Algorithm 2 (paper Sec. 3.2) as written: LTP-DRL goes on learning. It starts from the H-MCDM
+# policy of the same seed (train.init_from: the committed hmcdm_300k actor; its critics start
+# fresh, so the actor is frozen for the first 20k frames while they learn its values) and
+# trains TD3 with the LTP goal in the state: a_m = M(s_t) + N_t, executed, (s, a, r, s')
+# stored, TD3 updates. The reward is the env's, unchanged (docs/ltp.md, "Learning with LTPs").
+# The frozen variant is experiment=ltp_drl on the H-MCDM checkpoint. Evaluate with
+#   hmrl-eval experiment=ltp_drl eval.checkpoint=outputs/ltp_drl_train/seed0/actor.pt
+defaults:
+  - hmcdm_300k                 # its networks (400/300) and TD3 settings
+  - override /fusion: none
+  - override /human: none
+  - override /ltp: tuned
+name: ltp_drl_train
+train:
+  init_from: docs/results/hmcdm_300k_seed${seed}/actor.pt
+  actor_freeze_frames: 20000
+  total_frames: 100000
+  eval_every_frames: 25000
+  eval_episodes: 50
+  torch_threads: 2
+algo:
+  init_random_frames: 0        # the policy acts from the start
+  sigma_init: 0.1              # the H-MCDM run's final exploration std, kept
+  sigma_end: 0.1
