@@ -26,6 +26,7 @@ def _hydra_main(task, config_name: str = "config"):
     def _main(cfg) -> None:
         import logging
 
+        import torchrl  # noqa: F401  (it sets its logger's level when first imported)
         from hydra.core.hydra_config import HydraConfig
 
         logging.getLogger("torchrl").setLevel(logging.WARNING)  # its INFO lines: noise here

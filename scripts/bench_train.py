@@ -79,6 +79,7 @@ def main() -> None:
     parser.add_argument("--out", default="outputs/bench_train")
     args, overrides = parser.parse_known_args()
     logging.getLogger("torchrl").setLevel(logging.WARNING)  # its INFO lines: noise here
+    # (torchrl is imported above, with hmrl, so its own level setting came first)
     print(f"machine: {platform.machine()}, {os.cpu_count()} cores, torch {torch.__version__}; "
           f"{args.experiment} {' '.join(overrides)}; eval every {args.eval_every} min of "
           f"training, {args.eval_episodes} episodes from scenario {args.first_scenario}, "
