@@ -287,3 +287,23 @@ def test_init_from_refuses_a_policy_of_other_widths(tmp_path):
                       "model.actor_widths=[16,16]")
     with pytest.raises(ValueError, match="actor_widths"):
         train(cfg, tmp_path / "dst")
+
+
+def test_evaluation_at_listed_budgets_survives_a_resume_and_collisions_add_up(tmp_path):
+    at = [*EVALS, "train.eval_every_frames=0", "train.eval_at_frames=[100,250]"]
+    train(compose_run(*at, "train.total_frames=200"), tmp_path)
+    train(compose_run(*at, "train.total_frames=400", "resume=true"), tmp_path)
+    # the first batches past 100 and 250 frames (40 frames each)
+    assert [int(r["frames"]) for r in _evals(tmp_path)] == [120, 280]
+    rows = list(csv.DictReader(open(tmp_path / "metrics.csv", newline="")))
+    collisions, before = 0, 0
+    for r in rows:  # each window's collision share of its episodes, from the env's flags
+        collisions += round(float(r["collision_rate"]) * (int(r["episodes"]) - before))
+        before = int(r["episodes"])
+        assert int(r["training_collisions"]) == collisions
+    assert collisions > 0
+
+
+def test_eval_at_frames_must_increase():
+    with pytest.raises(ConfigError, match="eval_at_frames"):
+        compose_run(*TINY, "train.eval_at_frames=[300,100]")

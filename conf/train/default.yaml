@@ -7,6 +7,7 @@ log_every_frames: 5000
 eval_every_frames: 50000
 eval_episodes: 48         # per periodic evaluation (0: none); each adds a row to evals.csv
 eval_every_minutes: 0      # also evaluate every this many minutes of training time (0: off)
+eval_at_frames: []         # and at these frame counts, e.g. [10000,30000,100000,300000]
 eval_seed: null            # the evaluations' noise seed; null: the run's seed
 eval_first_scenario: 0     # their scenarios: evaluation scenarios from this index on
 stop_at_eval_success: 0    # > 0: stop at the first periodic evaluation reaching this success

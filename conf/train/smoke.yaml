@@ -7,6 +7,7 @@ log_every_frames: 100
 eval_every_frames: 0
 eval_episodes: 0
 eval_every_minutes: 0
+eval_at_frames: []
 eval_seed: null
 eval_first_scenario: 0
 stop_at_eval_success: 0

@@ -85,8 +85,10 @@ class TrainConfig:
     """Budget and cadence, in env frames (one frame = one robot step).
 
     Periodic evaluation (``eval_episodes`` episodes, on fixed scenarios drawn from
-    ``eval_seed``, the run's seed if None) runs every ``eval_every_frames`` frames and/or every
-    ``eval_every_minutes`` of training time; each writes a row of ``evals.csv``. Its scenarios
+    ``eval_seed``, the run's seed if None) runs every ``eval_every_frames`` frames, every
+    ``eval_every_minutes`` of training time and/or once the frame count reaches each of
+    ``eval_at_frames`` (a learning curve at chosen budgets, e.g. 10k, 30k, 100k, 300k); each
+    writes a row of ``evals.csv``. Its scenarios
     are the evaluation scenarios ``eval_first_scenario`` + 0, 1, ... (the reported evaluations
     use 0, 1, ...; a large offset keeps a tuning criterion off them). Training time
     (what ``max_wall_minutes`` bounds) excludes these evaluations. ``stop_at_eval_success``
@@ -107,6 +109,7 @@ class TrainConfig:
     eval_every_frames: int = 50_000
     eval_episodes: int = 48
     eval_every_minutes: float = 0.0
+    eval_at_frames: tuple[int, ...] = ()
     eval_seed: int | None = None
     eval_first_scenario: int = 0
     stop_at_eval_success: float = 0.0
@@ -132,6 +135,10 @@ class TrainConfig:
             raise ValueError("train.eval_every_frames, eval_every_minutes, eval_episodes, "
                              "eval_first_scenario, max_wall_minutes and max_episodes must be "
                              ">= 0")
+        if any(f <= 0 for f in self.eval_at_frames) or \
+                list(self.eval_at_frames) != sorted(set(self.eval_at_frames)):
+            raise ValueError(f"train.eval_at_frames must be increasing positive frame counts, "
+                             f"got {list(self.eval_at_frames)}")
         if self.actor_freeze_frames < 0:
             raise ValueError("train.actor_freeze_frames must be >= 0")
         if not 0 <= self.stop_at_eval_success <= 1:

@@ -40,7 +40,7 @@ METRIC_FIELDS = (
     "frames", "updates", "episodes", "wall_s", "episode_return", "success_rate",
     "collision_rate", "timeout_rate", "q_mean", "q_max", "loss_qvalue", "loss_actor", "sigma",
     "env_frames_per_s", "updates_per_s", "eval_success_rate", "takeover_rate", "human_effort",
-    "w_m",
+    "w_m", "training_collisions",
 )
 
 
@@ -150,6 +150,22 @@ class Every:
         return True
 
 
+@dataclass
+class AtFrames:
+    """Due once the frame count reaches each of ``milestones`` (increasing); ``next`` is the
+    index of the next milestone (what a checkpoint keeps)."""
+
+    milestones: tuple[int, ...]
+    next: int = 0
+
+    def due(self, frames: int) -> bool:
+        hit = False
+        while self.next < len(self.milestones) and frames >= self.milestones[self.next]:
+            self.next += 1
+            hit = True
+        return hit
+
+
 class _Run:
     """What one training run is made of, built from its config (and its checkpoint)."""
 
@@ -172,9 +188,12 @@ class _Run:
             self.learner.exploration, env.action_spec_unbatched, cfg.algo.init_random_frames))
         tc = cfg.train
         # wall_s: since the start, evaluations included; eval_s: the periodic evaluations'
-        self.counters = {"frames": 0, "episodes": 0, "wall_s": 0.0, "eval_s": 0.0}
+        # collisions: training episodes that ended in a collision, since the start
+        self.counters = {"frames": 0, "episodes": 0, "wall_s": 0.0, "eval_s": 0.0,
+                         "collisions": 0}
         self.cadence = {"log": Every(tc.log_every_frames), "eval": Every(tc.eval_every_frames),
                         "eval_time": Every(60 * tc.eval_every_minutes),
+                        "eval_at": AtFrames(tuple(tc.eval_at_frames)),
                         "checkpoint": Every(tc.checkpoint_every_frames)}
         self.window = _Window()
         self.metrics_rows: int | None = None
@@ -320,8 +339,9 @@ def _collect_and_learn(run: _Run, collector, log: MetricsLog, evals: CsvLog, bar
             bar.update(frames)
         by_frames = tc.eval_episodes and run.cadence["eval"].due(counters["frames"])
         by_time = tc.eval_episodes and run.cadence["eval_time"].due(run.train_s)
+        at_budget = tc.eval_episodes and run.cadence["eval_at"].due(counters["frames"])
         good_enough = False
-        if by_frames or by_time:
+        if by_frames or by_time or at_budget:
             success = _periodic_eval(run, evals)
             counters["wall_s"] = time.perf_counter() - t_start
             good_enough = 0 < tc.stop_at_eval_success <= success
@@ -468,6 +488,7 @@ class _Window:
 
     def flush(self, counters, td3, sigma: float) -> dict:
         counters["episodes"] += self.episodes
+        counters["collisions"] = counters.get("collisions", 0) + self.outcomes["collision"]
         n = max(1, sum(self.outcomes.values()))
 
         def mean(key, reduce=np.mean):
@@ -487,6 +508,7 @@ class _Window:
             "env_frames_per_s": self.frames / self.env_time if self.env_time else float("nan"),
             "updates_per_s": self.updates / self.learn_time if self.learn_time else float("nan"),
             "eval_success_rate": self.eval_success,
+            "training_collisions": counters["collisions"],
         }
         for name, (n, wins) in self.families.items():
             row[f"success_rate/{name}"] = wins / n
