@@ -1,7 +1,8 @@
 # @package _global_
 # Algorithm 2 (paper Sec. 3.2) as written: LTP-DRL goes on learning. It starts from the H-MCDM
 # policy of the same seed (train.init_from: the committed hmcdm_300k actor; its critics start
-# fresh, so the actor is frozen for the first 20k frames while they learn its values) and
+# fresh, so the actor is frozen for the first 50k frames while they learn its values, then
+# moves at a tenth of the usual learning rate) and
 # trains TD3 with the LTP goal in the state: a_m = M(s_t) + N_t, executed, (s, a, r, s')
 # stored, TD3 updates. The reward is the env's, unchanged (docs/ltp.md, "Learning with LTPs").
 # The frozen variant is experiment=ltp_drl on the H-MCDM checkpoint. Evaluate with
@@ -14,7 +15,7 @@ defaults:
 name: ltp_drl_train
 train:
   init_from: docs/results/hmcdm_300k_seed${seed}/actor.pt
-  actor_freeze_frames: 20000
+  actor_freeze_frames: 50000   # 20k with lr 1e-3: the policy collapsed (docs/results.md)
   total_frames: 100000
   eval_every_frames: 25000
   eval_episodes: 50
@@ -23,3 +24,4 @@ algo:
   init_random_frames: 0        # the policy acts from the start
   sigma_init: 0.1              # the H-MCDM run's final exploration std, kept
   sigma_end: 0.1
+  lr_actor: 1.0e-4             # fine-tuning a trained policy
