@@ -19,6 +19,7 @@ train:
   total_frames: 100000
   eval_every_frames: 25000
   eval_episodes: 50
+  eval_first_scenario: 100000  # monitor on the tuning range, not on the reported scenarios
   torch_threads: 2
 algo:
   init_random_frames: 0        # the policy acts from the start
