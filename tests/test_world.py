@@ -89,3 +89,33 @@ def test_rebuilding_arenas_leaks_no_python_objects():
     np.testing.assert_allclose(r, r2, atol=1e-6)
     w.close()
     w2.close()
+
+
+def test_an_arena_too_big_for_one_mesh_fails_by_name_and_a_big_one_still_builds():
+    from hmrl.envs import MapError
+    from hmrl.envs.world import MAX_MESH_VERTICES
+
+    w = ArenaWorld(1, max_range=10.0)
+    try:
+        n = MAX_MESH_VERTICES // 8  # 8 vertices per box: exactly the limit
+        grid = np.stack([np.arange(n) % 128, np.arange(n) // 128], -1) * 0.3
+        rows = np.column_stack([grid, np.full((n, 2), 0.1), np.zeros(n)])
+        w.set_arena(0, make_arena(boxes=rows))  # builds
+        with pytest.raises(MapError, match=r"16,385 boxes .* at most 131,072"):
+            w.set_arena(0, make_arena(boxes=np.vstack([rows, rows[:1] + 50.0])))
+    finally:
+        w.close()
+
+
+def test_an_occupancy_map_of_too_many_rectangles_is_refused_at_load(tmp_path):
+    from PIL import Image
+
+    from hmrl.envs import MapError
+    from hmrl.envs.scenarios import load_map
+
+    checker = (np.indices((184, 184)).sum(0) % 2 * 255).astype(np.uint8)  # no two merge
+    Image.fromarray(checker).save(tmp_path / "speckle.pgm")
+    (tmp_path / "speckle.yaml").write_text(
+        "image: speckle.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\n")
+    with pytest.raises(MapError, match="16,928 rectangles.*coarser resolution"):
+        load_map(tmp_path / "speckle.yaml")

@@ -533,10 +533,16 @@ def _load_occupancy_map(doc: dict, path: Path) -> FixedMap:
     if not (~blocked).any():
         raise MapError(f"{path}: the map has no free cell")
     height, width = blocked.shape
+    rects = occupancy_to_boxes(blocked)
+    limit = 16_380  # what the simulator's one mesh per arena holds (hmrl.envs.world), walls kept
+    if len(rects) > limit:
+        raise MapError(f"{path}: the occupied cells make {len(rects):,} rectangles, more than "
+                       f"the {limit:,} one arena can hold: use a coarser resolution or clean "
+                       "isolated cells (speckle) from the image")
     local = [  # map frame: x along image columns, y up; image row 0 is the top (largest y)
         _box_row((c0 + nc / 2) * resolution, (height - r0 - nr / 2) * resolution,
                  nc * resolution, nr * resolution)
-        for r0, c0, nr, nc in occupancy_to_boxes(blocked)
+        for r0, c0, nr, nc in rects
     ]
     # Beyond the image is unknown: close the map with walls along its border.
     local += boundary_walls(0.0, 0.0, width * resolution, height * resolution, resolution)

@@ -13,7 +13,7 @@ from operator import itemgetter
 
 import numpy as np
 
-from hmrl.envs.scenarios import Arena
+from hmrl.envs.scenarios import Arena, MapError
 
 
 def _import_pybullet_quietly():
@@ -44,10 +44,13 @@ def _import_pybullet_quietly():
 
 pybullet = _import_pybullet_quietly()
 
-__all__ = ["MAX_RAYS_PER_CALL", "ArenaWorld", "arena_mesh"]
+__all__ = ["MAX_MESH_VERTICES", "MAX_RAYS_PER_CALL", "ArenaWorld", "arena_mesh"]
 
 #: pybullet's ``rayTestBatch`` silently drops the 16,384th ray and rejects more: stay below.
 MAX_RAYS_PER_CALL = 16_383
+#: pybullet's ``createCollisionShape(GEOM_MESH)`` takes at most this many vertices (measured:
+#: 131,072 works, 131,080 fails with "createCollisionShape failed"); a box needs 8.
+MAX_MESH_VERTICES = 131_072
 
 _hit_fraction = itemgetter(2)
 
@@ -210,6 +213,13 @@ class ArenaWorld:
                                        self.cylinder_segments)
         if not len(indices):
             return
+        if len(vertices) > MAX_MESH_VERTICES:
+            arena = self.arenas[index]
+            raise MapError(
+                f"arena {arena.name!r} has {len(arena.boxes):,} boxes and {len(arena.cylinders):,} "
+                f"cylinders, a mesh of {len(vertices):,} vertices; pybullet takes at most "
+                f"{MAX_MESH_VERTICES:,} (about {MAX_MESH_VERTICES // 8:,} boxes): simplify the "
+                "map (a coarser map_server resolution, cleaned speckle, merged obstacles)")
         vertex_list, index_list = self._mesh_lists.fill(vertices, indices)
         shape = pybullet.createCollisionShape(
             pybullet.GEOM_MESH, vertices=vertex_list, indices=index_list,
