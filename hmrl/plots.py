@@ -25,7 +25,8 @@ import matplotlib.ticker  # noqa: E402
 
 from hmrl.reporting import ema, read_csv  # noqa: E402
 
-__all__ = ["epoch_metrics", "episode_returns", "seed_success", "training_curves", "trajectory",
+__all__ = ["epoch_metrics", "episode_returns", "learning_curves", "seed_success",
+           "training_curves", "trajectory",
            "suite_success", "trajectory_grid"]
 
 Folders = str | Path | list[str | Path]
@@ -86,6 +87,40 @@ def training_curves(runs: dict[str, Folders], out: str | Path) -> tuple[Path, Pa
             ax.set_xlabel("env frames")
             ax.xaxis.set_major_formatter(_THOUSANDS)
     axes[0].legend()
+    return _save(fig, out)
+
+
+def learning_curves(runs: dict[str, Folders], out: str | Path, x: str = "frames",
+                    target: float | None = None) -> tuple[Path, Path]:
+    """Success of the periodic evaluations (``evals.csv``) against env frames (the mean over
+    seeds on the frames they share, with the min-max band) or against minutes of training
+    time (``x="minutes"``: one line per seed, their evaluation times differ); ``target``
+    draws a horizontal line (e.g. 0.9)."""
+    if x not in ("frames", "minutes"):
+        raise ValueError(f"learning_curves: x must be 'frames' or 'minutes', got {x!r}")
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for label, paths in runs.items():
+        logs = [read_csv(p / "evals.csv" if p.is_dir() else p) for p in _folders(paths)]
+        if x == "frames":
+            _seed_curves(ax, label, [([r["frames"] for r in rows],
+                                      [r["success_rate"] for r in rows]) for rows in logs])
+            continue
+        color = None
+        for k, rows in enumerate(logs):
+            (line,) = ax.plot([r["train_s"] / 60 for r in rows], [r["success_rate"] for r in rows],
+                              marker=".", color=color,
+                              label=f"{label} ({len(logs)} seeds)" if k == 0 else None)
+            color = line.get_color()
+    if target is not None:
+        ax.axhline(target, color="grey", linestyle="--", linewidth=1)
+    ax.set_xlabel("env frames" if x == "frames" else "training time (min, evaluations excluded)")
+    if x == "frames":
+        ax.xaxis.set_major_formatter(_THOUSANDS)
+    ax.set_ylabel("evaluation success rate")
+    ax.set_ylim(0, 1.02)
+    ax.set_title("success of the periodic evaluations" +
+                 (" (mean over seeds, band: min-max)" if x == "frames" else " (one line per seed)"))
+    ax.legend()
     return _save(fig, out)
 
 

@@ -6,6 +6,7 @@
     python scripts/plot.py trajectory --checkpoint ACTOR --out FIG \\
         [--scenario 0] [overrides: env=trap_field experiment=ltp_drl ...]   # Fig. 12
     python scripts/plot.py seeds --results docs/results --label A B ... --out FIG [--arena ...]
+    python scripts/plot.py curves LABEL=RUN_DIR ... --out FIG [--x frames|minutes] [--target 0.9]
 
 RUN_DIR holds a training ``metrics.csv``; EVAL_DIR is an ``hmrl-eval`` output folder. Several
 folders per label (the seeds of a variant): ``LABEL=DIR1,DIR2`` or a quoted glob
@@ -61,6 +62,11 @@ def main(argv: list[str] | None = None) -> int:
         p.add_argument("--out", required=True, help="output path without extension")
         if name == "epochs":
             p.add_argument("--title", default=None, help="e.g. the arena")
+    p = sub.add_parser("curves")
+    p.add_argument("runs", nargs="+", help="LABEL=PATH (run folders with evals.csv)")
+    p.add_argument("--out", required=True, help="output path without extension")
+    p.add_argument("--x", choices=("frames", "minutes"), default="frames")
+    p.add_argument("--target", type=float, default=None, help="e.g. 0.9")
     p = sub.add_parser("trajectory")
     p.add_argument("--checkpoint", required=True)
     p.add_argument("--scenario", type=int, default=0)
@@ -83,6 +89,9 @@ def main(argv: list[str] | None = None) -> int:
 
     if args.figure == "seeds":
         print(*plots.seed_success(args.results, args.label, args.out, args.arena))
+        return 0
+    if args.figure == "curves":
+        print(*plots.learning_curves(_pairs(args.runs), args.out, args.x, args.target))
         return 0
     if args.figure == "epochs":
         print(*plots.epoch_metrics(_pairs(args.runs), args.out, title=args.title))

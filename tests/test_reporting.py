@@ -243,3 +243,21 @@ def test_runs_are_found_by_their_experiment_name_whatever_the_folder_suffix(tmp_
         pair_labels(load_evaluations(tmp_path), "ltp_drl", "basic_drl_300k")
     with pytest.raises(ValueError, match="no variant in common"):  # the exact label wins
         pair_labels(load_evaluations(tmp_path), "hmcdm_300k", "basic_drl_300k")
+
+
+def test_learning_curves_from_evals_csv_by_frames_and_by_minutes(tmp_path):
+    from hmrl.plots import learning_curves
+
+    for seed, rates in enumerate(([0.0, 0.5, 0.9], [0.1, 0.6, 0.95])):
+        run = tmp_path / f"fast_seed{seed}"
+        run.mkdir()
+        with open(run / "evals.csv", "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["frames", "train_s", "success_rate"])
+            w.writerows([[1000 * (k + 1), 60.0 * k + seed, r] for k, r in enumerate(rates)])
+    folders = {"fast": sorted(tmp_path.glob("fast_seed*"))}
+    for x in ("frames", "minutes"):
+        png, svg = learning_curves(folders, tmp_path / f"curves_{x}", x=x, target=0.9)
+        assert png.stat().st_size > 0 and svg.exists()
+    with pytest.raises(ValueError, match="frames' or 'minutes"):
+        learning_curves(folders, tmp_path / "bad", x="hours")
