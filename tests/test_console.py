@@ -152,3 +152,18 @@ def test_headless_video(tmp_path):
     assert len(frames) == 15
     height, width, _ = frames[0].shape
     assert width % 16 == 0 and height % 16 == 0 and width > 300
+
+
+def test_teleop_errors_are_one_line_and_a_window_needs_a_display(monkeypatch, capsys):
+    from hmrl.console.app import main
+
+    assert main(["--headless", "--steps", "1", "human.no_such_key=3"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("hmrl-teleop: invalid override")
+    assert main(["--headless", "--mode", "watch", "--checkpoint", "missing/actor.pt",
+                 "--steps", "1"]) == 2
+    assert "no policy file at missing/actor.pt" in capsys.readouterr().err
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    with pytest.raises(SystemExit, match="no display"):
+        main(["--steps", "1"])

@@ -193,10 +193,41 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--video", default=None, help="write an MP4 (imageio[ffmpeg])")
     parser.add_argument("--record", default=None, help="record the session (JSONL)")
     parser.add_argument("--run-dir", default=None, help="train mode: where the policy goes")
+    parser.add_argument("--debug", action="store_true", help="tracebacks for every error")
     args, overrides = parser.parse_known_args(argv)
     args.overrides = overrides
-    print(run(args))
+    if not args.headless and sys.platform.startswith("linux") and not (
+            os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        raise SystemExit("hmrl-teleop: no display (DISPLAY / WAYLAND_DISPLAY unset): a window "
+                         "would run invisibly; use --headless with --frames DIR or --video "
+                         "FILE.mp4")
+    try:
+        print(run(args))
+    except Exception as err:  # a user's mistake: one line, exit 2 (--debug: the traceback)
+        message = _user_error_message(err)
+        if message is None or args.debug or os.environ.get("HYDRA_FULL_ERROR") == "1":
+            raise
+        print(f"hmrl-teleop: {message} (--debug shows the traceback)", file=sys.stderr)
+        return 2
     return 0
+
+
+def _user_error_message(err: Exception) -> str | None:
+    """The one-line message of an error the user can fix (a config typo, a missing or bad
+    file), None for anything else (a bug keeps its traceback)."""
+    from hydra.errors import HydraException
+
+    from hmrl.config import ConfigError
+    from hmrl.envs import MapError, ScenarioError
+    from hmrl.training.checkpoint import CheckpointError
+
+    if isinstance(err, HydraException):
+        return f"invalid override: {str(err).splitlines()[0]}"
+    if isinstance(err, ConfigError):
+        return f"invalid config: {err}"
+    if isinstance(err, (FileNotFoundError, MapError, ScenarioError, CheckpointError)):
+        return str(err)
+    return None
 
 
 if __name__ == "__main__":
