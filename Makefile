@@ -7,7 +7,7 @@ PY := $(VENV)/bin/python
 TORCH_SPEC ?= torch==2.13.0
 STAMP := $(VENV)/.hmrl-installed
 
-.PHONY: demo test test-all lint bench clean
+.PHONY: demo test test-all lint docs-check bench clean
 
 $(STAMP): pyproject.toml
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -27,6 +27,9 @@ test-all: $(STAMP)
 
 lint: $(STAMP)
 	$(PY) -m ruff check hmrl scripts tests
+
+docs-check: $(STAMP)
+	$(PY) -m pytest -q -m "" tests/test_docs.py
 
 bench: $(STAMP)
 	$(PY) scripts/bench_env.py
