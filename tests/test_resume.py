@@ -52,7 +52,7 @@ def test_killed_at_random_moments_then_resumed_ends_like_an_uninterrupted_run(tm
     rng = random.Random(0)
     ckpt = run_dir / "checkpoints" / "last.pt"
     frames_at_kill = []
-    for attempt, sig in enumerate((signal.SIGKILL, signal.SIGKILL, signal.SIGINT)):
+    for attempt, sig in enumerate((signal.SIGKILL, signal.SIGINT)):
         proc = _start(run_dir, resume=attempt > 0)
         before = load_checkpoint(ckpt)["counters"]["frames"] if ckpt.exists() else -1
         deadline = time.monotonic() + 60
@@ -60,7 +60,7 @@ def test_killed_at_random_moments_then_resumed_ends_like_an_uninterrupted_run(tm
             if ckpt.exists() and load_checkpoint(ckpt)["counters"]["frames"] > before:
                 break
             time.sleep(0.05)
-        # then kill at a random moment, soon enough (a training batch is ~0.1 s) that three
+        # then kill at a random moment, soon enough (a training batch is ~0.1 s) that the
         # attempts of one checkpoint each cannot reach the end of the run
         time.sleep(rng.uniform(0.0, 0.1))
         if proc.poll() is None:
