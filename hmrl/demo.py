@@ -117,8 +117,9 @@ def _trajectory(args):
     ep = run_episode(cfg, load_actor(HMCDM), args.seed)
     return trajectory(ep["arena"], ep["poses"], ep["goal"], args.out / "trajectory",
                       ltps=ep["ltps"],
-                      title=f"HM-DRL, scenario {args.seed}: {ep['outcome']} in {ep['steps']} "
-                            f"steps, {ep['presses']} LTP key presses")
+                      title=f"HM-DRL on hmcdm_300k seed 0, env={args.env} scenario "
+                            f"{args.seed}: {ep['outcome']} in {ep['steps']} steps, "
+                            f"{ep['presses']} LTP key presses")
 
 
 if __name__ == "__main__":

@@ -48,7 +48,9 @@ def _trajectory(args) -> None:
 
     cfg = compose(args.overrides)
     ep = run_episode(cfg, load_actor(args.checkpoint), args.scenario)
-    title = f"scenario {args.scenario}: {ep['outcome']} in {ep['steps']} steps"
+    policy = Path(args.checkpoint).parent.name or args.checkpoint
+    title = (f"{cfg.name} ({policy}), {ep['arena'].name} scenario {args.scenario}: "
+             f"{ep['outcome']} in {ep['steps']} steps")
     print(*trajectory(ep["arena"], ep["poses"], ep["goal"], args.out, ltps=ep["ltps"],
                       title=title))
 
