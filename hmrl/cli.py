@@ -32,8 +32,6 @@ def _hydra_main(task, config_name: str = "config"):
         logging.getLogger("torchrl").setLevel(logging.WARNING)  # its INFO lines: noise here
         from hydra.types import RunMode
 
-        from hmrl.config import ConfigError
-
         hydra_cfg = HydraConfig.get()
         out_dir = Path(hydra_cfg.runtime.output_dir)
         sweeping = hydra_cfg.mode == RunMode.MULTIRUN
@@ -42,7 +40,7 @@ def _hydra_main(task, config_name: str = "config"):
             task(run, out_dir, cfg)
         except Exception as err:
             if not sweeping:
-                _user_error(err, ConfigError)
+                _user_error(err)
                 raise
             # a sweep keeps going: the other jobs' results stay, this job says why it failed
             import traceback
@@ -60,23 +58,31 @@ def _hydra_main(task, config_name: str = "config"):
 FAILED = "FAILED.txt"
 
 
-def _user_error(err: Exception, config_error: type) -> None:
-    """A mistake in what the user asked for (config, missing or existing files, a bad map,
-    an impossible scenario): one line on stderr and exit code 2, unless HYDRA_FULL_ERROR=1
-    asks for the traceback. Anything else is a bug and keeps its traceback."""
-    import os
-
+def user_error_message(err: Exception) -> str | None:
+    """The one-line message of a mistake in what the user asked for (config, missing or
+    existing files, a bad map or checkpoint, an impossible scenario); None for anything else
+    (a bug keeps its traceback). Shared by every entry point."""
+    from hmrl.config import ConfigError
     from hmrl.envs import MapError, ScenarioError
     from hmrl.training.checkpoint import CheckpointError
 
+    if isinstance(err, ConfigError):
+        return f"invalid config: {err}"
+    if isinstance(err, (FileNotFoundError, FileExistsError, MapError, ScenarioError,
+                        CheckpointError)):
+        return str(err)
+    return None
+
+
+def _user_error(err: Exception) -> None:
+    """A user's mistake (:func:`user_error_message`): one line on stderr and exit code 2,
+    unless HYDRA_FULL_ERROR=1 asks for the traceback."""
+    import os
+
     if os.environ.get("HYDRA_FULL_ERROR") == "1":
         return
-    if isinstance(err, config_error):
-        message = f"invalid config: {err}"
-    elif isinstance(err, (FileNotFoundError, FileExistsError, MapError, ScenarioError,
-                          CheckpointError)):
-        message = str(err)
-    else:
+    message = user_error_message(err)
+    if message is None:
         return
     print(f"hmrl: {message} (HYDRA_FULL_ERROR=1 shows the traceback)", file=sys.stderr)
     sys.exit(2)

@@ -213,21 +213,15 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _user_error_message(err: Exception) -> str | None:
-    """The one-line message of an error the user can fix (a config typo, a missing or bad
-    file), None for anything else (a bug keeps its traceback)."""
+    """A Hydra override error, or what :func:`hmrl.cli.user_error_message` counts as the
+    user's mistake; None for a bug."""
     from hydra.errors import HydraException
 
-    from hmrl.config import ConfigError
-    from hmrl.envs import MapError, ScenarioError
-    from hmrl.training.checkpoint import CheckpointError
+    from hmrl.cli import user_error_message
 
     if isinstance(err, HydraException):
         return f"invalid override: {str(err).splitlines()[0]}"
-    if isinstance(err, ConfigError):
-        return f"invalid config: {err}"
-    if isinstance(err, (FileNotFoundError, MapError, ScenarioError, CheckpointError)):
-        return str(err)
-    return None
+    return user_error_message(err)
 
 
 if __name__ == "__main__":

@@ -533,8 +533,10 @@ def _load_occupancy_map(doc: dict, path: Path) -> FixedMap:
     if not (~blocked).any():
         raise MapError(f"{path}: the map has no free cell")
     height, width = blocked.shape
+    from hmrl.envs.world import MAX_MESH_VERTICES  # (world imports this module)
+
     rects = occupancy_to_boxes(blocked)
-    limit = 16_380  # what the simulator's one mesh per arena holds (hmrl.envs.world), walls kept
+    limit = MAX_MESH_VERTICES // 8 - 4  # 8 vertices per box in one mesh; 4 border walls
     if len(rects) > limit:
         raise MapError(f"{path}: the occupied cells make {len(rects):,} rectangles, more than "
                        f"the {limit:,} one arena can hold: use a coarser resolution or clean "

@@ -102,15 +102,19 @@ def safe_globals_for(source) -> list:
 
 
 def _load_weights_only(source, what: str):
-    if isinstance(source, io.BytesIO):
-        source.seek(0)
-    allowed = safe_globals_for(source)
-    if isinstance(source, io.BytesIO):
-        source.seek(0)
+    """``torch.load(weights_only=True)`` allowing only what hmrl writes; any failure of a
+    damaged or foreign file is a :class:`CheckpointError` naming ``what``."""
     try:
+        if isinstance(source, io.BytesIO):
+            source.seek(0)
+        allowed = safe_globals_for(source)
+        if isinstance(source, io.BytesIO):
+            source.seek(0)
         with torch.serialization.safe_globals(allowed):
             return torch.load(source, map_location="cpu", weights_only=True)
-    except (RuntimeError, EOFError, OSError, ValueError) as err:
+    except CheckpointError:
+        raise
+    except Exception as err:  # zip, pickle or tensor errors of a damaged file
         raise CheckpointError(f"{what} is damaged or not a checkpoint: {err}") from err
 
 
@@ -121,12 +125,7 @@ def load_checkpoint(path: str | Path) -> dict:
         raise FileNotFoundError(f"no checkpoint at {path}")
     if path.stat().st_size == 0:
         raise CheckpointError(f"{path} is empty (a write was interrupted?)")
-    try:
-        outer = _load_weights_only(str(path), str(path))
-    except CheckpointError:
-        raise
-    except Exception as err:  # zip or pickle errors of a damaged file
-        raise CheckpointError(f"{path} is damaged or not a checkpoint: {err}") from err
+    outer = _load_weights_only(str(path), str(path))
     if not (isinstance(outer, dict) and outer.get("hmrl_checkpoint") == FORMAT):
         return outer  # the earlier format: the state itself (types checked above)
     payload = outer["payload"]

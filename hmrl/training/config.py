@@ -88,9 +88,9 @@ class TrainConfig:
     ``eval_seed``, the run's seed if None) runs every ``eval_every_frames`` frames, every
     ``eval_every_minutes`` of training time and/or once the frame count reaches each of
     ``eval_at_frames`` (a learning curve at chosen budgets, e.g. 10k, 30k, 100k, 300k); each
-    writes a row of ``evals.csv``. Its scenarios
-    are the evaluation scenarios ``eval_first_scenario`` + 0, 1, ... (the reported evaluations
-    use 0, 1, ...; a large offset keeps a tuning criterion off them). Training time
+    writes a row of ``evals.csv``. Its scenarios are the evaluation scenarios
+    ``eval_first_scenario`` + 0, 1, ... (the reported evaluations use 0, 1, ...; a large
+    offset keeps a tuning criterion off them). Training time
     (what ``max_wall_minutes`` bounds) excludes these evaluations. ``stop_at_eval_success``
     > 0 ends the run at the first periodic evaluation that reaches it.
     ``init_from``: start from a trained policy instead of from scratch (Algorithm 2 goes on

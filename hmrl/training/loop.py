@@ -488,7 +488,7 @@ class _Window:
 
     def flush(self, counters, td3, sigma: float) -> dict:
         counters["episodes"] += self.episodes
-        counters["collisions"] = counters.get("collisions", 0) + self.outcomes["collision"]
+        counters["collisions"] += self.outcomes["collision"]
         n = max(1, sum(self.outcomes.values()))
 
         def mean(key, reduce=np.mean):
