@@ -371,3 +371,42 @@ def test_opening_point_beside_a_free_edge_and_none_in_a_dead_end():
 def test_unknown_gap_target_is_refused():
     with pytest.raises(ValueError, match="gap_target"):
         LTPConfig(gap_target="centre")
+
+
+def test_stalled_engagement_waits_for_a_stall_then_stays_on():
+    """engage=stalled: the goal drives until the robot has made no new progress of
+    stall_progress m for stall_steps steps; then LTPs drive for the rest of the episode,
+    and a reset disarms them again."""
+    arena = make_arena(boxes=[(2.0, 0.0, 0.1, 1.0, 0.0)], half=6.0)
+    config = LTPConfig(engage="stalled", stall_steps=5, stall_progress=0.2)
+    env, _ = ltp_env(arena, (-3.0, 0.0, 0.0), (4.0, 0.0), config=config)
+    td = env.reset()
+    # the wall hides the goal: with engage=always an LTP would drive now (test above)
+    assert not td["ltp", "engaged"].any() and not td["ltp", "armed"].any()
+    assert (td["ltp", "count"] > 0).all()  # the memory is built all the same
+    torch.testing.assert_close(td["nav", "goal_polar"], td["ltp", "global_goal_polar"])
+    armed = []
+    for _ in range(7):  # standing still: no progress
+        td["action"] = torch.tensor([[-1.0, 0.0]])
+        td = env.step(td)["next"]
+        armed.append(bool(td["ltp", "armed"][0]))
+    # steps since the last progress: 1, 2, ..., armed from the 5th on
+    assert armed == [False, False, False, False, True, True, True]
+    assert td["ltp", "engaged"].all()
+    torch.testing.assert_close(td["nav", "goal_polar"],
+                               goal_polar(td["pose"], td["ltp", "selected"]))
+    assert not env.reset()["ltp", "armed"].any()
+
+
+def test_progress_towards_the_goal_restarts_the_stall_count():
+    arena = make_arena(half=6.0)
+    config = LTPConfig(engage="stalled", stall_steps=3, stall_progress=0.2)
+    env, transform = ltp_env(arena, (-5.0, 0.0, 0.0), (5.0, 0.0), config=config)
+    td = env.reset()
+    for _ in range(20):  # full speed at the goal: 0.1 m per step, progress every 2-3 steps
+        td["action"] = torch.tensor([[1.0, 0.0]])
+        td = env.step(td)["next"]
+        assert not td["ltp", "armed"].any()
+    assert int(transform._since[0]) < 3
+    with pytest.raises(ValueError, match="ltp.engage"):
+        LTPConfig(engage="sometimes")

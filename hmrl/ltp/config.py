@@ -29,6 +29,12 @@ class LTPConfig:
     another one scores at least that much lower (0: argmin every step, as Algorithm 2).
     ``goal_over_human``: when the goal may drive directly, it does, and a human LTP choice in
     force is dropped (False: a human choice overrides even that).
+
+    Engagement: ``engage`` = ``always`` (Algorithm 2: the best LTP drives whenever the goal
+    does not) or ``stalled`` (LTPs drive only after the robot has failed to get
+    ``stall_progress`` m closer to the global goal than ever before in this episode for
+    ``stall_steps`` consecutive steps; from then on for the rest of the episode). The memory
+    is built and shown either way; a human choice drives in both.
     """
 
     enabled: bool = False
@@ -56,11 +62,15 @@ class LTPConfig:
     near_distance: float = 0.0
     switch_margin: float = 0.0
     goal_over_human: bool = True
+    engage: str = "always"
+    stall_steps: int = 50
+    stall_progress: float = 0.2
 
     def __post_init__(self) -> None:
         positive = ("close_angle", "close_radius", "far_angle", "far_radius", "gap_threshold",
                     "sector_stride", "depth", "capacity", "dedup_radius", "reach_radius",
-                    "step_budget", "obstacle_radius", "top_k", "opening_offset")
+                    "step_budget", "obstacle_radius", "top_k", "opening_offset", "stall_steps",
+                    "stall_progress")
         for name in positive:
             if not getattr(self, name) > 0:
                 raise ValueError(f"ltp.{name} must be > 0, got {getattr(self, name)}")
@@ -71,6 +81,8 @@ class LTPConfig:
         if self.gap_target not in ("edge_midpoint", "opening"):
             raise ValueError(f"ltp.gap_target must be edge_midpoint or opening, got "
                              f"{self.gap_target!r}")
+        if self.engage not in ("always", "stalled"):
+            raise ValueError(f"ltp.engage must be always or stalled, got {self.engage!r}")
         if self.top_k > self.capacity:
             raise ValueError(f"ltp.top_k ({self.top_k}) exceeds ltp.capacity ({self.capacity})")
         if self.close_angle > math.pi or self.far_angle > math.pi:

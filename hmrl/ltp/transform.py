@@ -12,8 +12,10 @@ Outputs (``[N, ...]``): ``("ltp", "candidates")`` ``[N, k, 2]`` world-frame xy o
 best points (best first, as shown to an operator as 0..k-1), ``("ltp", "scores")`` ``[N, k]``
 (H; ``inf`` where fewer are stored), ``("ltp", "shown")`` ``[N, k]`` bool, ``("ltp",
 "selected")`` ``[N, 2]`` the point driven to (the global goal when none), ``("ltp",
-"engaged")`` ``[N, 1]`` an LTP (not the goal) drives, ``("ltp", "count")`` ``[N, 1]`` points
-stored, ``("ltp", "human")`` ``[N, 1]`` lambda_h (a human choice is in force), ``("ltp",
+"engaged")`` ``[N, 1]`` an LTP (not the goal) drives, ``("ltp", "armed")`` ``[N, 1]`` LTPs
+may drive (always with ``engage=always``; after a stall with ``stalled``), ``("ltp",
+"count")`` ``[N, 1]`` points stored, ``("ltp", "human")`` ``[N, 1]`` lambda_h (a human
+choice is in force), ``("ltp",
 "override")`` ``[N, 1]`` that choice differs from argmin H, ``("ltp", "pressed")`` ``[N, 1]``
 a key press took effect this step, and ``("ltp",
 "global_goal_polar")`` ``[N, 2]`` the untouched goal.
@@ -45,8 +47,8 @@ from hmrl.ltp.memory import LTPMemory, insert_points, nearest_distance, within
 
 __all__ = ["LTPGoal", "add_ltp"]
 
-_OUT = ("candidates", "scores", "shown", "selected", "engaged", "count", "human", "override",
-        "pressed", "global_goal_polar")
+_OUT = ("candidates", "scores", "shown", "selected", "engaged", "armed", "count", "human",
+        "override", "pressed", "global_goal_polar")
 
 
 class LTPGoal(Transform):
@@ -105,6 +107,11 @@ class LTPGoal(Transform):
         self._human = torch.full((n,), -1, dtype=torch.int64)
         self._shown = torch.zeros(n, self.config.top_k, dtype=torch.int64)
         self._shown_ok = torch.zeros(n, self.config.top_k, dtype=torch.bool)
+        # engagement: the nearest the robot has been to the goal (m), steps since it got
+        # stall_progress nearer than that, and whether LTPs may drive
+        self._best = torch.full((n,), torch.inf)
+        self._since = torch.zeros(n, dtype=torch.int64)
+        self._armed = torch.zeros(n, dtype=torch.bool)
 
     # ---------------------------------------------------------------- the update
     def _update(self, td: TensorDictBase, choice: torch.Tensor | None) -> dict:
@@ -172,12 +179,14 @@ class LTPGoal(Transform):
             kept = (self._selected >= 0) & mem.valid[rows, current] & (
                 scores[rows, current] <= scores[rows, best.clamp(min=0)] + cfg.switch_margin)
             best = torch.where(kept, self._selected, best)
+        to_goal = torch.linalg.vector_norm(goal - pose[:, :2], dim=-1)
+        self._armed |= self._stalled(to_goal)
         direct = goal_in_sight(ranges, beams, pose, goal, cfg.direct_distance, cfg.corridor)
-        direct |= torch.linalg.vector_norm(goal - pose[:, :2], dim=-1) <= cfg.near_distance
+        direct |= to_goal <= cfg.near_distance
         if cfg.goal_over_human:
             alive &= ~direct  # the goal in reach ends a human choice
         self._human = torch.where(alive, self._human, -1)
-        chosen = torch.where(direct | (best < 0), -1, best)
+        chosen = torch.where(direct | (best < 0) | ~self._armed, -1, best)
         chosen = torch.where(alive, self._human, chosen)
         target = torch.where((chosen >= 0)[:, None], mem.xy[rows, chosen.clamp(min=0)], goal)
         same = (chosen >= 0) & (chosen == self._selected) & ~remove[rows, chosen.clamp(min=0)]
@@ -191,6 +200,7 @@ class LTPGoal(Transform):
             "shown": ok,
             "selected": target,
             "engaged": (chosen >= 0)[:, None],
+            "armed": self._armed[:, None].clone(),
             "count": mem.count()[:, None],
             "human": alive[:, None],
             "override": (alive & (self._human != best))[:, None],
@@ -198,6 +208,17 @@ class LTPGoal(Transform):
             "global_goal_polar": goal_polar(pose, goal),
             "goal_polar": goal_polar(pose, target),
         }
+
+    def _stalled(self, to_goal: torch.Tensor) -> torch.Tensor:
+        """Updates the progress record with this step's goal distance ``to_goal`` [N] (m);
+        True where LTPs should engage (every robot with ``engage=always``)."""
+        cfg = self.config
+        improved = to_goal < self._best - cfg.stall_progress
+        self._best = torch.where(improved, to_goal, self._best)
+        self._since = torch.where(improved, 0, self._since + 1)
+        if cfg.engage == "always":
+            return torch.ones_like(improved)
+        return self._since >= cfg.stall_steps
 
     def _write(self, td: TensorDictBase, out: dict) -> TensorDictBase:
         dtype = td.get(self.goal_polar_key).dtype
@@ -220,6 +241,7 @@ class LTPGoal(Transform):
         self.memory.clear(mask)
         self.spent.clear(mask)
         self._selected[mask], self._steps_on[mask], self._human[mask] = -1, 0, -1
+        self._best[mask], self._since[mask], self._armed[mask] = torch.inf, 0, False
         out = self._update(tensordict_reset, None)
         if saved is not None:  # robots that did not reset keep their state and outputs
             self._merge_state(saved, keep)
@@ -241,7 +263,9 @@ class LTPGoal(Transform):
                 "spent_xy": self.spent.xy.clone(), "spent_valid": self.spent.valid.clone(),
                 "selected": self._selected.clone(),
                 "steps_on": self._steps_on.clone(), "human": self._human.clone(),
-                "shown": self._shown.clone(), "shown_ok": self._shown_ok.clone()}
+                "shown": self._shown.clone(), "shown_ok": self._shown_ok.clone(),
+                "best": self._best.clone(), "since": self._since.clone(),
+                "armed": self._armed.clone()}
 
     def _merge_state(self, saved: dict, keep: torch.Tensor) -> None:
         m = self.memory
@@ -250,8 +274,10 @@ class LTPGoal(Transform):
                                                             saved["near"][keep])
         self.spent.xy[keep], self.spent.valid[keep] = (saved["spent_xy"][keep],
                                                       saved["spent_valid"][keep])
-        for name in ("selected", "steps_on", "human", "shown", "shown_ok"):
-            getattr(self, "_" + name)[keep] = saved[name][keep]
+        for name in ("selected", "steps_on", "human", "shown", "shown_ok", "best", "since",
+                     "armed"):
+            if name in saved:  # states saved before engagement existed lack the last three
+                getattr(self, "_" + name)[keep] = saved[name][keep]
 
     def get_extra_state(self) -> dict:
         """The memories, the target in force and the last outputs (in ``state_dict()``)."""
@@ -268,6 +294,7 @@ class LTPGoal(Transform):
         self._blank_state(n)
         self._merge_state(saved, torch.ones(n, dtype=torch.bool))
         self._out = {k: v.clone() for k, v in state["out"].items()}
+        self._out.setdefault("armed", self._armed[:, None].clone())  # saved before it existed
 
     def transform_observation_spec(self, observation_spec: Composite) -> Composite:
         n, k = observation_spec.shape[0], self.config.top_k
@@ -276,6 +303,7 @@ class LTPGoal(Transform):
             candidates=Unbounded(shape=(n, k, 2)), scores=Unbounded(shape=(n, k)),
             shown=Categorical(2, shape=(n, k), dtype=torch.bool),
             selected=Unbounded(shape=(n, 2)), engaged=Categorical(2, **boolean),
+            armed=Categorical(2, **boolean),
             count=Bounded(0, self.config.capacity, shape=(n, 1), dtype=torch.int64),
             human=Categorical(2, **boolean), override=Categorical(2, **boolean),
             pressed=Categorical(2, **boolean),
