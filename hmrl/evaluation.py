@@ -23,7 +23,8 @@ from torchrl.envs.utils import ExplorationType, set_exploration_type
 from hmrl.envs import EnvConfig, Scenario, make_scenario_source
 from hmrl.stack import build_stack
 
-__all__ = ["EVAL_NAMESPACE", "EvaluationResult", "EvaluationScenarios", "evaluate", "run_episode"]
+__all__ = ["EVAL_NAMESPACE", "TRACE_KEYS", "EvaluationResult", "EvaluationScenarios", "evaluate",
+           "read_traces", "run_episode", "write_traces"]
 
 #: Mixed into every evaluation scenario's seed; training seeds never contain it.
 EVAL_NAMESPACE = 0x45_56_41_4C  # "EVAL"
@@ -52,6 +53,7 @@ class EvaluationResult:
 
     episodes: list[dict] = field(default_factory=list)
     epochs: list[dict] = field(default_factory=list)
+    traces: list[dict] | None = None  # per episode (scenario order), with ``trace=True``
 
     @property
     def summary(self) -> dict:
@@ -99,7 +101,37 @@ class EvaluationResult:
                 writer.writeheader()
                 writer.writerows(rows)
         (out / "summary.json").write_text(json.dumps(self.summary, indent=2) + "\n")
+        if self.traces is not None:
+            write_traces(self.traces, out / "traces.npz")
         return out
+
+
+#: What a trace holds per step t = 0..T (T = the episode's steps; row 0 is the reset):
+#: ``pose`` [T+1, 3] (world frame: x m, y m, yaw rad), ``target`` [T+1, 2] (world xy the
+#: policy drove to: the LTP in force or the goal), ``engaged`` [T+1] (an LTP drove), ``stuck``
+#: [T+1] (the local-optimum flag).
+TRACE_KEYS = ("pose", "target", "engaged", "stuck")
+
+
+def write_traces(traces: list[dict], path: str | Path) -> Path:
+    """Episode traces (dicts of :data:`TRACE_KEYS` arrays) into one ``.npz``: the arrays of
+    all episodes concatenated, plus ``offsets`` [E + 1] (episode e is rows
+    ``offsets[e]:offsets[e + 1]``)."""
+    lengths = [len(t["pose"]) for t in traces]
+    arrays = {k: np.concatenate([t[k] for t in traces]) for k in TRACE_KEYS}
+    np.savez_compressed(path, offsets=np.concatenate(([0], np.cumsum(lengths))), **arrays)
+    return Path(path)
+
+
+def read_traces(path: str | Path) -> list[dict]:
+    """The episode traces of :func:`write_traces` (scenario order)."""
+    with np.load(path) as data:
+        missing = {"offsets", *TRACE_KEYS} - set(data.files)
+        if missing:
+            raise ValueError(f"{path} is not an hmrl trace file (missing {sorted(missing)})")
+        off = data["offsets"]
+        arrays = {k: data[k] for k in TRACE_KEYS}
+    return [{k: v[off[e]:off[e + 1]] for k, v in arrays.items()} for e in range(len(off) - 1)]
 
 
 def evaluate(
@@ -114,6 +146,7 @@ def evaluate(
     human=None,
     ltp=None,
     first_scenario: int = 0,
+    trace: bool = False,
 ) -> EvaluationResult:
     """Run ``epochs x episodes_per_epoch`` evaluation episodes of ``policy``.
 
@@ -127,7 +160,8 @@ def evaluate(
     policy sees; episodes then report the share of steps an LTP drove and, with a human, the
     number of LTP choices the human made and the share of steps one was in force.
     ``first_scenario`` shifts the scenario indices (``first_scenario + j``): a range disjoint
-    from the reported one (which starts at 0) for tuning.
+    from the reported one (which starts at 0) for tuning. ``trace``: keep every episode's
+    per-step poses and targets (:data:`TRACE_KEYS`) in ``EvaluationResult.traces``.
     """
     env_config = env_config or EnvConfig()
     total = epochs * episodes_per_epoch
@@ -159,6 +193,12 @@ def evaluate(
 
         bar = tqdm(total=total, desc="evaluating", unit="ep")
     td = env.reset()
+    traces: dict[int, dict] = {}
+    steps_of: list[list] = [[] for _ in range(num_robots)]  # per robot: this episode's steps
+    if trace:
+        now = _trace_rows(td, with_ltp)
+        for i in range(num_robots):
+            steps_of[i].append({k: v[i] for k, v in now.items()})
     with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
         while len(rows) < total:
             index = [s.index - first_scenario for s in base.scenarios]
@@ -183,8 +223,18 @@ def evaluate(
                 ltp_human += nxt["ltp", "human"][:, 0].numpy()
                 ltp_presses += nxt["ltp", "pressed"][:, 0].numpy()
             done = nxt["done"][:, 0].numpy()
+            if trace:
+                now = _trace_rows(nxt, with_ltp)
+                after = _trace_rows(td, with_ltp) if done.any() else {}
+                for i in range(num_robots):
+                    steps_of[i].append({k: v[i] for k, v in now.items()})
             for i in np.flatnonzero(done):
                 j = index[i]
+                if trace:
+                    if j < total:
+                        traces[j] = {k: np.stack([r[k] for r in steps_of[i]])
+                                     for k in TRACE_KEYS}
+                    steps_of[i] = [{k: v[i] for k, v in after.items()}]  # next episode's reset
                 if j < total:
                     outcome = next(k for k in OUTCOMES if bool(nxt["info", k][i]))
                     rows[j] = {"episode": j, "epoch": j // episodes_per_epoch,
@@ -211,7 +261,18 @@ def evaluate(
         bar.close()
     env.close()
     episodes = [rows[j] for j in range(total)]
-    return EvaluationResult(episodes, _epoch_rows(episodes, epochs))
+    return EvaluationResult(episodes, _epoch_rows(episodes, epochs),
+                            [traces[j] for j in range(total)] if trace else None)
+
+
+def _trace_rows(td: TensorDictBase, with_ltp: bool) -> dict:
+    """This step's :data:`TRACE_KEYS` for every robot, as numpy arrays [N, ...]."""
+    n = td.batch_size[0]
+    return {"pose": td["pose"].double().numpy(),
+            "target": (td["ltp", "selected"] if with_ltp else td["goal_xy"]).double().numpy(),
+            "engaged": td["ltp", "engaged"][:, 0].numpy() if with_ltp
+            else np.zeros(n, dtype=bool),
+            "stuck": td["info", "stuck"][:, 0].numpy()}
 
 
 def _suite_columns(outcome: str, trapped: int, closest: float, shortest: float | None,

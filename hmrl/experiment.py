@@ -88,7 +88,7 @@ def evaluate_run(cfg, out_dir: str | Path, progress: bool | None = None) -> dict
                       cfg.eval.num_robots, seed=cfg.seed,
                       progress=cfg.logger.progress_bar if progress is None else progress,
                       fusion=cfg.fusion if with_human else None, human=cfg.human, ltp=cfg.ltp,
-                      first_scenario=cfg.eval.first_scenario)
+                      first_scenario=cfg.eval.first_scenario, trace=cfg.eval.trace)
     target = Path(cfg.eval.out_dir) if cfg.eval.out_dir else Path(out_dir)
     result.write(target)
     # what produced these numbers (checkpoint, env noise seed, env/fusion/human/LTP settings)

@@ -328,3 +328,60 @@ def suite_success(rows, out: str | Path) -> tuple[Path, Path]:
     ax.legend(fontsize=7, ncol=min(3, len(systems)), loc="upper center",
               bbox_to_anchor=(0.5, -0.22), frameon=False)
     return _save(fig, out)
+
+
+def ltp_episodes(panels: list[dict], out: str | Path, columns: int = 4,
+                 robot_radius: float = 0.2) -> tuple[Path, Path]:
+    """LTP episodes over time, one panel each: ``{"arena", "goal", "trace"`` (the LTP run's
+    :data:`~hmrl.evaluation.TRACE_KEYS` arrays), ``"title"``, optionally ``"plain"`` (the plain
+    policy's poses [T, 3] on the same scenario)}``. The path is purple where an LTP drove and
+    blue where the goal did; every target in force is a diamond, joined by a thin line to
+    where the robot was when it took over; the last pose is a circle."""
+    import numpy as np
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Circle
+
+    from hmrl.render import draw_arena
+
+    rows = max(1, math.ceil(len(panels) / columns))
+    cols = min(columns, max(1, len(panels)))
+    fig, axes = plt.subplots(rows, cols, figsize=(3.0 * cols, 3.0 * rows), squeeze=False)
+    for k, ax in enumerate(axes.flat):
+        ax.set_xticks([])
+        ax.set_yticks([])
+        if k >= len(panels):
+            ax.axis("off")
+            continue
+        panel = panels[k]
+        draw_arena(ax, panel["arena"])
+        if panel.get("plain") is not None:
+            plain = np.asarray(panel["plain"])
+            ax.plot(plain[:, 0], plain[:, 1], lw=0.8, ls="--", color="0.55")
+        trace = panel["trace"]
+        pose, target = np.asarray(trace["pose"]), np.asarray(trace["target"])
+        engaged = np.asarray(trace["engaged"], bool)
+        for t in range(1, len(pose)):
+            ax.plot(pose[t - 1:t + 1, 0], pose[t - 1:t + 1, 1], lw=1.2,
+                    color="tab:purple" if engaged[t] else "tab:blue")
+        switches = [0, *np.flatnonzero(np.linalg.norm(np.diff(target, axis=0), axis=-1)
+                                       > 1e-3) + 1]
+        for t in switches:
+            if engaged[t]:
+                ax.plot([pose[t, 0], target[t, 0]], [pose[t, 1], target[t, 1]], lw=0.4,
+                        color="tab:purple", alpha=0.5)
+                ax.scatter(*target[t], marker="D", s=12, color="tab:purple", zorder=3)
+        ax.add_patch(Circle(tuple(pose[-1, :2]), robot_radius, fill=False, color="tab:red"))
+        ax.scatter(*pose[0, :2], s=18, color="tab:green", zorder=4)
+        ax.scatter(*panel["goal"], marker="*", s=70, color="tab:red", zorder=4)
+        xmin, ymin, xmax, ymax = panel["arena"].bounds
+        ax.set_xlim(xmin - 0.3, xmax + 0.3)
+        ax.set_ylim(ymin - 0.3, ymax + 0.3)
+        ax.set_aspect("equal")
+        ax.set_title(panel.get("title", ""), fontsize=7)
+    handles = [Line2D([], [], color="tab:blue", label="goal drives"),
+               Line2D([], [], color="tab:purple", label="LTP drives"),
+               Line2D([], [], color="tab:purple", marker="D", ls="", label="LTP in force"),
+               Line2D([], [], color="0.55", ls="--", label="plain policy, same scenario")]
+    fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=7, frameon=False)
+    fig.tight_layout(rect=(0, 0.04, 1, 1))
+    return _save(fig, out)

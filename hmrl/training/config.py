@@ -153,7 +153,8 @@ class EvalConfig:
     alone by default, as in the paper; ``human_only`` always uses the operator).
     ``scripted: gap_follower`` evaluates the scripted reference controller instead of a
     checkpoint. ``first_scenario`` shifts the scenario range (reported results use 0; tune
-    on a disjoint range, e.g. 100000)."""
+    on a disjoint range, e.g. 100000). ``trace``: also write ``traces.npz``, every episode's
+    poses and (with LTPs) the target in force per step (for :mod:`hmrl.ltp.diagnosis`)."""
 
     epochs: int = 20
     episodes_per_epoch: int = 50
@@ -163,6 +164,7 @@ class EvalConfig:
     with_human: bool = False
     scripted: str | None = None
     first_scenario: int = 0
+    trace: bool = False
 
     def __post_init__(self) -> None:
         check_positive("eval", self, ("epochs", "episodes_per_epoch", "num_robots"))

@@ -1,0 +1,104 @@
+"""Why an LTP episode failed: a classification of failures from an episode's trace.
+
+Pure numpy functions over one episode's trace (:data:`hmrl.evaluation.TRACE_KEYS`: poses,
+the target in force, whether an LTP drove, the local-optimum flag; world frame, m) and the
+true arena (:class:`~hmrl.envs.Arena`, for obstacle clearances). Used by
+``scripts/diagnose_ltp.py`` on the failures that LTP-DRL has and the plain policy has not
+(docs/ltp.md, "Why LTP-DRL fails").
+
+Mechanisms (the first that applies, in this order):
+
+collisions, looking at the last ``horizon`` steps before the contact:
+
+- ``target_at_obstacle``: an LTP drove and the target in force lies within
+  ``collision_distance + margin`` of an obstacle: the point itself cannot be reached safely;
+- ``line_clips_obstacle``: an LTP drove, the target is clear, but the straight line from
+  where the robot was when that target took over to the target passes within
+  ``collision_distance`` of an obstacle: driving at it grazes an edge (a door jamb, the end of
+  a U wall);
+- ``ltp_other``: an LTP drove, target and line clear (the policy's own error on the way);
+- ``goal_drove``: no LTP drove in those steps (the LTPs changed where the robot was, the goal
+  then drove it into a wall);
+
+timeouts:
+
+- ``target_oscillation``: the target switched back to an earlier target at least
+  ``oscillation_returns`` times (A -> B -> A ...);
+- ``trapped``: the local-optimum flag fired (>= 50 steps with < 0.2 m displacement);
+- ``too_slow``: none of these: still moving when time ran out (long detours).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["MECHANISMS", "classify_failure", "segment_clearance", "target_returns"]
+
+MECHANISMS = ("target_at_obstacle", "line_clips_obstacle", "ltp_other", "goal_drove",
+              "target_oscillation", "trapped", "too_slow")
+
+
+def segment_clearance(arena, a, b, spacing: float = 0.02) -> float:
+    """Smallest obstacle clearance (m) of points every ``spacing`` m on the segment a-b."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    count = max(2, int(np.ceil(np.linalg.norm(b - a) / spacing)) + 1)
+    t = np.linspace(0.0, 1.0, count)[:, None]
+    return float(np.min(arena.clearance(a + t * (b - a))))
+
+
+def _switch_steps(target: np.ndarray, tol: float = 1e-3) -> np.ndarray:
+    """Steps t >= 1 at which the target in force differs from step t - 1."""
+    if len(target) < 2:
+        return np.zeros(0, dtype=np.int64)
+    moved = np.linalg.norm(np.diff(target, axis=0), axis=-1) > tol
+    return np.flatnonzero(moved) + 1
+
+
+def target_returns(target: np.ndarray, radius: float = 0.5) -> int:
+    """How often the target switched to a point within ``radius`` (m) of a target used
+    before (other than the one it switched from): A -> B -> A counts once."""
+    steps = _switch_steps(target)
+    history = [target[0]]
+    returns = 0
+    for t in steps:
+        new = target[t]
+        earlier = np.asarray(history[:-1])
+        if len(earlier) and np.min(np.linalg.norm(earlier - new, axis=-1)) < radius:
+            returns += 1
+        history.append(new)
+    return returns
+
+
+def classify_failure(arena, trace: dict, outcome: str, collision_distance: float = 0.35,
+                     horizon: int = 10, margin: float = 0.15,
+                     oscillation_returns: int = 3) -> str:
+    """The mechanism (one of :data:`MECHANISMS`) of a failed episode's ``trace`` (``pose``
+    [T+1, 3], ``target`` [T+1, 2], ``engaged`` [T+1], ``stuck`` [T+1]); ``outcome`` is
+    ``collision`` or ``timeout``. ``horizon`` in steps, distances in m."""
+    pose, target = np.asarray(trace["pose"]), np.asarray(trace["target"])
+    engaged, stuck = np.asarray(trace["engaged"], bool), np.asarray(trace["stuck"], bool)
+    if outcome == "collision":
+        last = len(pose) - 1
+        window = np.arange(max(0, last - horizon), last + 1)
+        driving = window[engaged[window]]
+        if not len(driving):
+            return "goal_drove"
+        t = driving[-1]
+        goal_point = target[t]
+        if arena.clearance(goal_point[None])[0] < collision_distance + margin:
+            return "target_at_obstacle"
+        since = t  # where the robot was when this target took over
+        while since > 0 and engaged[since - 1] and np.linalg.norm(
+                target[since - 1] - goal_point) <= 1e-3:
+            since -= 1
+        if segment_clearance(arena, pose[since, :2], goal_point) < collision_distance:
+            return "line_clips_obstacle"
+        return "ltp_other"
+    if outcome == "timeout":
+        if target_returns(target[engaged] if engaged.any() else target[:0]) \
+                >= oscillation_returns:
+            return "target_oscillation"
+        if stuck.any():
+            return "trapped"
+        return "too_slow"
+    raise ValueError(f"classify_failure needs a collision or timeout outcome, got {outcome!r}")

@@ -1,0 +1,123 @@
+"""Why LTP-DRL fails where the plain policy does not: failure mechanisms per family.
+
+Reads two ``hmrl-bench`` output folders per training seed, evaluated on the same scenarios
+with ``eval.trace=true``: the LTP system (``--ltp``) and the plain policy (``--plain``), in
+the same seed order. For every family it classifies each failed LTP episode
+(:func:`hmrl.ltp.diagnosis.classify_failure`, on the true arena of that scenario) and counts
+the mechanisms twice: over the LTP-only failures (episodes the plain policy solved) and over
+all LTP failures. Prints a markdown table (``--write FILE --block NAME`` puts it between
+``<!-- NAME:start -->`` and ``<!-- NAME:end -->``) and, with ``--figure OUT``, draws up to
+``--examples`` LTP-only failures per family (:func:`hmrl.plots.ltp_episodes`).
+
+Run: ``python scripts/diagnose_ltp.py --ltp DIR [DIR ...] --plain DIR [DIR ...]
+[--families cul_de_sac rooms ...] [--figure docs/figures/ltp_failures] [--examples 2]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections import Counter
+from pathlib import Path
+
+
+def _scenarios(eval_dir: Path, count: int) -> list:
+    """The evaluated scenarios of one family folder (from its ``eval_config.json``)."""
+    from hmrl.config import from_dict
+    from hmrl.envs import make_scenario_source
+    from hmrl.evaluation import EvaluationScenarios
+    from hmrl.training.config import RunConfig
+
+    config = json.loads((eval_dir / "eval_config.json").read_text())
+    run = from_dict(RunConfig, config)
+    source = EvaluationScenarios(make_scenario_source(run.env.scenario),
+                                 run.eval.first_scenario)
+    return [source.sample(None) for _ in range(count)]
+
+
+def _family(ltp_dir: Path, plain_dir: Path, family: str):
+    from hmrl.evaluation import read_traces
+    from hmrl.ltp.diagnosis import classify_failure
+    from hmrl.reporting import read_csv
+
+    ltp_eval, plain_eval = ltp_dir / f"eval_{family}", plain_dir / f"eval_{family}"
+    for folder in (ltp_eval, plain_eval):
+        if not (folder / "traces.npz").exists():
+            raise SystemExit(f"error: {folder}/traces.npz missing: evaluate with "
+                             f"eval.trace=true")
+    ltp_rows, plain_rows = read_csv(ltp_eval / "episodes.csv"), read_csv(
+        plain_eval / "episodes.csv")
+    if len(ltp_rows) != len(plain_rows):
+        raise SystemExit(f"error: {ltp_eval} and {plain_eval} hold different episode counts")
+    traces, plain_traces = read_traces(ltp_eval / "traces.npz"), read_traces(
+        plain_eval / "traces.npz")
+    scenarios = _scenarios(ltp_eval, len(ltp_rows))
+    env = json.loads((ltp_eval / "eval_config.json").read_text())["env"]
+    collision = float(env["termination"]["collision_range"])
+    failures = []  # (episode, outcome, mechanism, plain solved it)
+    for j, (row, plain) in enumerate(zip(ltp_rows, plain_rows, strict=True)):
+        if row["outcome"] == "success":
+            continue
+        mechanism = classify_failure(scenarios[j].arena, traces[j], row["outcome"],
+                                     collision_distance=collision)
+        failures.append((j, row["outcome"], mechanism, plain["outcome"] == "success"))
+    return failures, traces, plain_traces, scenarios, len(ltp_rows)
+
+
+def main(argv: list[str] | None = None) -> int:
+    from hmrl.ltp.diagnosis import MECHANISMS
+    from hmrl.reporting import write_between_markers
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--ltp", nargs="+", required=True, type=Path)
+    parser.add_argument("--plain", nargs="+", required=True, type=Path)
+    parser.add_argument("--families", nargs="+",
+                        default=["cul_de_sac", "rooms", "office", "clutter", "maze"])
+    parser.add_argument("--figure", default=None, help="figure path (without extension)")
+    parser.add_argument("--examples", type=int, default=2, help="LTP-only failures drawn "
+                        "per family")
+    parser.add_argument("--write", default=None)
+    parser.add_argument("--block", default="ltp_diagnosis")
+    args = parser.parse_args(argv)
+    if len(args.ltp) != len(args.plain):
+        parser.error("--ltp and --plain need one folder each per seed, in the same order")
+    header = ("| family | episodes | LTP failures | LTP-only failures | "
+              + " | ".join(m.replace("_", " ") for m in MECHANISMS) + " |")
+    lines = [header, "|" + "---|" * (4 + len(MECHANISMS))]
+    panels = []
+    for family in args.families:
+        only, every, total = Counter(), Counter(), 0
+        examples = []
+        for ltp_dir, plain_dir in zip(args.ltp, args.plain, strict=True):
+            failures, traces, plain_traces, scenarios, n = _family(ltp_dir, plain_dir, family)
+            total += n
+            for j, outcome, mechanism, plain_solved in failures:
+                every[mechanism] += 1
+                if plain_solved:
+                    only[mechanism] += 1
+                    if len(examples) < args.examples:
+                        examples.append({
+                            "arena": scenarios[j].arena, "goal": scenarios[j].goal,
+                            "trace": traces[j], "plain": plain_traces[j]["pose"],
+                            "title": f"{family} {ltp_dir.name} ep {j}: {outcome}, "
+                                     f"{mechanism.replace('_', ' ')}"})
+        panels += examples
+        cells = [f"{only[m]} / {every[m]}" for m in MECHANISMS]
+        lines.append(f"| {family} | {total} | {sum(every.values())} | {sum(only.values())} | "
+                     + " | ".join(cells) + " |")
+    table = "\n".join(lines)
+    print("mechanism cells: LTP-only failures / all LTP failures")
+    print(table)
+    if args.write:
+        write_between_markers(args.write, table, args.block)
+    if args.figure and panels:
+        from hmrl.plots import ltp_episodes
+
+        for path in ltp_episodes(panels, args.figure):
+            print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

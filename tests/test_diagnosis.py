@@ -1,0 +1,83 @@
+"""LTP failure classification (hmrl.ltp.diagnosis) and evaluation traces, on hand-built cases."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hmrl.evaluation import evaluate, read_traces
+from hmrl.ltp import LTPConfig
+from hmrl.ltp.diagnosis import classify_failure, segment_clearance, target_returns
+from hmrl.policies import GapFollowerPolicy
+
+from .conftest import exact_config, make_arena
+
+# a wall: the box x in [1.9, 2.1], y in [-1, 1]
+WALL = make_arena(boxes=[(2.0, 0.0, 0.1, 1.0, 0.0)], half=6.0)
+
+
+def _trace(xs, target, engaged, stuck=None):
+    xs = np.asarray(xs, float)
+    pose = np.stack((xs, np.zeros_like(xs), np.zeros_like(xs)), -1)
+    n = len(xs)
+    return {"pose": pose, "target": np.tile(np.asarray(target, float), (n, 1)),
+            "engaged": np.full(n, engaged), "stuck": np.zeros(n, bool) if stuck is None
+            else np.asarray(stuck)}
+
+
+def test_segment_clearance_is_the_closest_approach():
+    # a segment along y = 1.5 passes 0.5 m above the wall's top face
+    assert segment_clearance(WALL, (0.0, 1.5), (4.0, 1.5)) == pytest.approx(0.5, abs=1e-9)
+    assert segment_clearance(WALL, (0.0, 0.0), (4.0, 0.0)) < 0  # through the wall
+
+
+def test_collision_mechanisms():
+    # robot drives along y = 0 into the wall at x = 1.9 - 0.35
+    xs = np.linspace(0.0, 1.55, 12)
+    # the target sits 0.2 m behind the wall face: not reachable safely
+    assert classify_failure(WALL, _trace(xs, (1.7, 0.0), True), "collision") \
+        == "target_at_obstacle"
+    # a clear target beyond the wall: the straight line to it crosses the wall
+    assert classify_failure(WALL, _trace(xs, (3.0, 0.0), True), "collision") \
+        == "line_clips_obstacle"
+    # a clear target with a clear line (to the side): the policy's own error
+    assert classify_failure(WALL, _trace(xs, (0.0, 3.0), True), "collision") == "ltp_other"
+    # no LTP drove in the last steps
+    assert classify_failure(WALL, _trace(xs, (5.0, 0.0), False), "collision") == "goal_drove"
+
+
+def test_timeout_mechanisms_and_target_returns():
+    a, b, c = (0.0, 3.0), (3.0, 3.0), (0.0, -3.0)
+    sequence = np.array([a] * 3 + [b] * 3 + [a] * 3 + [b] * 3 + [c] * 2, float)
+    assert target_returns(sequence) == 2  # b -> a, a -> b: two returns; c is new
+    trace = _trace(np.zeros(len(sequence)), a, True)
+    trace["target"] = sequence
+    assert classify_failure(WALL, trace, "timeout", oscillation_returns=2) \
+        == "target_oscillation"
+    assert classify_failure(WALL, trace, "timeout", oscillation_returns=3) == "too_slow"
+    trace["stuck"][-1] = True
+    assert classify_failure(WALL, trace, "timeout", oscillation_returns=3) == "trapped"
+    with pytest.raises(ValueError, match="collision or timeout"):
+        classify_failure(WALL, trace, "success")
+
+
+def test_evaluation_traces_match_the_episode_rows_and_round_trip(tmp_path):
+    config = exact_config(max_steps=40)  # short episodes: timeouts end them early
+    result = evaluate(GapFollowerPolicy(), config, epochs=1, episodes_per_epoch=4,
+                      num_robots=2, ltp=LTPConfig(enabled=True), trace=True)
+    plain = evaluate(GapFollowerPolicy(), config, epochs=1, episodes_per_epoch=4,
+                     num_robots=2, ltp=LTPConfig(enabled=True))
+    assert [e["outcome"] for e in result.episodes] == [e["outcome"] for e in plain.episodes]
+    for row, trace in zip(result.episodes, result.traces, strict=True):
+        assert len(trace["pose"]) == row["steps"] + 1  # the reset row, then every step
+        driven = np.hypot(*np.diff(trace["pose"][:, :2], axis=0).T).sum()
+        assert driven == pytest.approx(row["path_length"], abs=1e-3)
+        assert trace["engaged"][1:].mean() == pytest.approx(row["ltp_share"], abs=1e-4)
+    result.write(tmp_path)
+    back = read_traces(tmp_path / "traces.npz")
+    for a, b in zip(result.traces, back, strict=True):
+        for key in a:
+            np.testing.assert_array_equal(a[key], b[key])
+    np.savez(tmp_path / "other.npz", x=np.zeros(2))
+    with pytest.raises(ValueError, match="not an hmrl trace file"):
+        read_traces(tmp_path / "other.npz")
