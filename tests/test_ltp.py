@@ -410,3 +410,50 @@ def test_progress_towards_the_goal_restarts_the_stall_count():
     assert int(transform._since[0]) < 3
     with pytest.raises(ValueError, match="ltp.engage"):
         LTPConfig(engage="sometimes")
+
+
+# walls 1.7 m ahead: just beyond the 1.5 m of a free close-range sector, so its point lies
+# 0.2 m from the wall. A 0.9 m door (y 0.5 .. 1.4); an inside corner; a dead end 2.4 m wide.
+NEAR_DOOR = [((1.7, -20), (1.7, 0.5)), ((1.7, 1.4), (1.7, 20)), ((8, -6), (8, 6))]
+CORNER = [((-5, -0.8), (1.7, -0.8)), ((1.7, -0.8), (1.7, 6))]
+DEAD_END = [((-1, -1.2), (1.7, -1.2)), ((1.7, -1.2), (1.7, 1.2)), ((1.7, 1.2), (-1, 1.2))]
+
+
+@pytest.mark.parametrize("walls", [NEAR_DOOR, CORNER, DEAD_END],
+                         ids=["door", "corner", "dead_end"])
+def test_pulled_back_candidates_keep_their_clearance_from_every_wall(walls):
+    from hmrl.ltp import endpoints, pull_back
+
+    ranges = _cast(np.zeros(2), BEAMS_181, walls)
+    parts = [sector_candidates(ranges, BEAMS_181, ORIGIN, math.pi / 3, 1.5, 10),
+             sector_candidates(ranges, BEAMS_181, ORIGIN, math.pi / 6, 2.5, 10),
+             gap_candidates(ranges, BEAMS_181, ORIGIN, 1.5, 10.0)]
+    xy = torch.cat([p[0] for p in parts], 1)
+    ok = torch.cat([p[1] for p in parts], 1)
+    hits = endpoints(ranges, BEAMS_181, ORIGIN)
+    moved, kept = pull_back(xy, ORIGIN[:, None, :2], hits, ranges < 9.999, 0.5)
+
+    def clearance(point):
+        return min(_segment_distance(point, a, b) for a, b in walls)
+
+    before = [clearance(p) for p in xy[ok].tolist()]
+    after = [clearance(p) for p in moved[ok & kept].tolist()]
+    assert after and min(after) >= 0.5 - 0.03  # returns are 1 deg apart: a few cm between
+    assert min(before) < 0.5  # without the pull-back some would sit against a wall
+    # a point that kept its clearance is not moved; moved points lie on the robot's line
+    unmoved = [c >= 0.5 + 0.03 for c in before]
+    for p, q, stays in zip(xy[ok].tolist(), moved[ok].tolist(), unmoved, strict=True):
+        if stays:
+            np.testing.assert_allclose(p, q)
+        assert abs(p[0] * q[1] - p[1] * q[0]) < 1e-9  # collinear with the robot at 0
+
+
+def test_pull_back_in_the_transform_leaves_no_new_point_near_a_return():
+    arena = make_arena(boxes=[(2.0, 0.0, 0.1, 1.0, 0.0), (0.0, 2.2, 3.0, 0.1, 0.0)], half=6.0)
+    env, transform = ltp_env(arena, (0.0, 0.0, 0.0), (4.0, 0.0),
+                             config=LTPConfig(pull_back=True, obstacle_clearance=0.5))
+    env.reset()
+    mem = transform.memory
+    points = mem.xy[0][mem.valid[0]].numpy()
+    assert len(points) > 3
+    assert arena.clearance(points).min() >= 0.5 - 0.03

@@ -14,6 +14,7 @@ capacity: 400
 dedup_radius: 0.5                 # m
 reach_radius: 0.5                 # m: visited
 obstacle_clearance: 0.4           # m: removed when a return is this close
+pull_back: false                  # true: new points that close move back towards the robot first
 step_budget: 80                   # steps before a selected point counts as unreachable
 w1: 1.3
 w2: 0.7

@@ -5,6 +5,7 @@ from hmrl.ltp.candidates import (
     endpoints,
     gap_candidates,
     opening_candidates,
+    pull_back,
     sector_candidates,
     sector_windows,
 )
@@ -24,6 +25,7 @@ __all__ = [
     "goal_in_sight",
     "insert_points",
     "ltp_scores",
+    "pull_back",
     "rank_candidates",
     "sector_candidates",
     "sector_windows",

@@ -25,8 +25,8 @@ import math
 
 import torch
 
-__all__ = ["endpoints", "gap_candidates", "opening_candidates", "sector_candidates",
-           "sector_windows"]
+__all__ = ["endpoints", "gap_candidates", "opening_candidates", "pull_back",
+           "sector_candidates", "sector_windows"]
 
 
 def endpoints(ranges: torch.Tensor, beam_angles: torch.Tensor, pose: torch.Tensor
@@ -122,3 +122,32 @@ def opening_candidates(ranges: torch.Tensor, beam_angles: torch.Tensor, pose: to
     offset = torch.where(bounded, (0.5 * width).clamp(max=max_offset),
                          torch.full_like(width, max_offset))
     return jamb + offset[..., None] * towards, valid
+
+
+def pull_back(points: torch.Tensor, origin: torch.Tensor, hits: torch.Tensor,
+              hits_valid: torch.Tensor, clearance: float,
+              fractions: tuple[float, ...] = (1.0, 0.9, 0.8, 0.7, 0.6, 0.5, 0.4, 0.3)
+              ) -> tuple[torch.Tensor, torch.Tensor]:
+    """Move candidates back towards the robot until they keep ``clearance`` (m) from every
+    return of the scan.
+
+    ``points`` ``[N, M, 2]`` and ``origin`` ``[N, 1, 2]`` (the robot, world frame); ``hits``
+    ``[N, B, 2]`` the scan's end points, ``hits_valid`` ``[N, B]`` (real returns). Each point
+    goes to the farthest of ``origin + f (point - origin)`` over ``fractions`` (largest
+    first) whose nearest return is at least ``clearance`` away. Returns the moved points
+    ``[N, M, 2]`` and ``[N, M]`` True where some fraction kept the clearance (the point
+    stays where it was otherwise).
+    """
+    from hmrl.ltp.memory import nearest_distance
+
+    n, m = points.shape[:2]
+    if m == 0:
+        return points, torch.zeros(n, 0, dtype=torch.bool)
+    f = torch.tensor(fractions, dtype=points.dtype)
+    tried = origin[:, :, None, :] + f[:, None] * (points - origin)[:, :, None, :]  # [N,M,F,2]
+    clear = nearest_distance(tried.reshape(n, -1, 2), hits, hits_valid).reshape(n, m, -1)
+    ok = clear >= clearance
+    first = ok.to(torch.int8).argmax(-1)  # the largest fraction that keeps the clearance
+    moved = torch.gather(tried, 2, first[..., None, None].expand(n, m, 1, 2)).squeeze(2)
+    found = ok.any(-1)
+    return torch.where(found[..., None], moved, points), found

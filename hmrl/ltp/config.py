@@ -20,7 +20,10 @@ class LTPConfig:
     sliding ``sector_stride`` (beams) and ``depth`` (where
     on the bisector, as a fraction of the sector radius). Memory: ``capacity``,
     ``dedup_radius``, ``reach_radius`` (visited), ``obstacle_clearance`` (removed when a
-    return is this close), ``step_budget`` (steps a selected point may take before it counts
+    return is this close; with ``pull_back`` a new candidate that close is first moved back
+    along the line from the robot until it keeps that clearance,
+    :func:`~hmrl.ltp.candidates.pull_back`, and dropped only when no point of that line
+    does), ``step_budget`` (steps a selected point may take before it counts
     as unreachable). Scoring: ``w1``, ``w2``, ``obstacle_penalty`` (P_o; the paper's value is
     -1) within ``obstacle_radius``; ``top_k`` shown to the operator. Switching: the global goal
     drives when it is within ``direct_distance`` and the scan shows a corridor of half-width
@@ -51,6 +54,7 @@ class LTPConfig:
     dedup_radius: float = 0.5
     reach_radius: float = 0.5
     obstacle_clearance: float = 0.4
+    pull_back: bool = False
     step_budget: int = 80
     w1: float = 1.3
     w2: float = 0.7

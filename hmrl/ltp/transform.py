@@ -39,6 +39,7 @@ from hmrl.ltp.candidates import (
     endpoints,
     gap_candidates,
     opening_candidates,
+    pull_back,
     sector_candidates,
 )
 from hmrl.ltp.config import LTPConfig
@@ -151,6 +152,8 @@ class LTPGoal(Transform):
         new_xy = torch.cat([p[0] for p in parts], 1)
         new_ok = torch.cat([p[1] for p in parts], 1)
         new_xy, new_ok = _compact(new_xy, new_ok)
+        if cfg.pull_back:  # moved back towards the robot to keep the clearance, not dropped
+            new_xy, _ = pull_back(new_xy, here, hits, hit_ok, cfg.obstacle_clearance)
         new_to_hit = nearest_distance(new_xy, hits, hit_ok)
         new_ok &= (torch.linalg.vector_norm(new_xy - here, dim=-1) >= cfg.reach_radius) \
             & (new_to_hit >= cfg.obstacle_clearance)
