@@ -373,12 +373,14 @@ def test_unknown_gap_target_is_refused():
         LTPConfig(gap_target="centre")
 
 
-def test_stalled_engagement_waits_for_a_stall_then_stays_on():
+@pytest.mark.parametrize("release", [True, False])
+def test_stalled_engagement_waits_for_a_stall(release):
     """engage=stalled: the goal drives until the robot has made no new progress of
-    stall_progress m for stall_steps steps; then LTPs drive for the rest of the episode,
-    and a reset disarms them again."""
+    stall_progress m for stall_steps steps; then LTPs drive until the next new progress
+    (stall_release) or for the rest of the episode; a reset disarms them."""
     arena = make_arena(boxes=[(2.0, 0.0, 0.1, 1.0, 0.0)], half=6.0)
-    config = LTPConfig(engage="stalled", stall_steps=5, stall_progress=0.2)
+    config = LTPConfig(engage="stalled", stall_steps=5, stall_progress=0.2,
+                       stall_release=release)
     env, _ = ltp_env(arena, (-3.0, 0.0, 0.0), (4.0, 0.0), config=config)
     td = env.reset()
     # the wall hides the goal: with engage=always an LTP would drive now (test above)
@@ -395,6 +397,12 @@ def test_stalled_engagement_waits_for_a_stall_then_stays_on():
     assert td["ltp", "engaged"].all()
     torch.testing.assert_close(td["nav", "goal_polar"],
                                goal_polar(td["pose"], td["ltp", "selected"]))
+    start = td["pose"][0, 0].item()
+    for _ in range(3):  # straight at the goal (the wall is 4.5 m ahead): 0.3 m of progress
+        td["action"] = torch.tensor([[1.0, 0.0]])
+        td = env.step(td)["next"]
+    assert td["pose"][0, 0].item() - start == pytest.approx(0.3, abs=0.01)
+    assert bool(td["ltp", "armed"][0]) is not release
     assert not env.reset()["ltp", "armed"].any()
 
 

@@ -29,3 +29,4 @@ goal_over_human: true             # the goal, once near and in sight, ends a hum
 engage: always                    # always (Algorithm 2) | stalled: only once the goal stops getting nearer
 stall_steps: 50                   # steps without stall_progress m of new progress before LTPs engage
 stall_progress: 0.2               # m
+stall_release: true               # stalled: LTPs stop at the next new progress (false: stay on)

@@ -36,8 +36,9 @@ class LTPConfig:
     Engagement: ``engage`` = ``always`` (Algorithm 2: the best LTP drives whenever the goal
     does not) or ``stalled`` (LTPs drive only after the robot has failed to get
     ``stall_progress`` m closer to the global goal than ever before in this episode for
-    ``stall_steps`` consecutive steps; from then on for the rest of the episode). The memory
-    is built and shown either way; a human choice drives in both.
+    ``stall_steps`` consecutive steps; with ``stall_release`` until the robot next gets that
+    much nearer than ever, else for the rest of the episode). The memory is built and shown
+    either way; a human choice drives in both.
     """
 
     enabled: bool = False
@@ -69,6 +70,7 @@ class LTPConfig:
     engage: str = "always"
     stall_steps: int = 50
     stall_progress: float = 0.2
+    stall_release: bool = True
 
     def __post_init__(self) -> None:
         positive = ("close_angle", "close_radius", "far_angle", "far_radius", "gap_threshold",

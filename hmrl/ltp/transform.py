@@ -183,7 +183,7 @@ class LTPGoal(Transform):
                 scores[rows, current] <= scores[rows, best.clamp(min=0)] + cfg.switch_margin)
             best = torch.where(kept, self._selected, best)
         to_goal = torch.linalg.vector_norm(goal - pose[:, :2], dim=-1)
-        self._armed |= self._stalled(to_goal)
+        self._armed = self._stalled(to_goal)
         direct = goal_in_sight(ranges, beams, pose, goal, cfg.direct_distance, cfg.corridor)
         direct |= to_goal <= cfg.near_distance
         if cfg.goal_over_human:
@@ -214,14 +214,15 @@ class LTPGoal(Transform):
 
     def _stalled(self, to_goal: torch.Tensor) -> torch.Tensor:
         """Updates the progress record with this step's goal distance ``to_goal`` [N] (m);
-        True where LTPs should engage (every robot with ``engage=always``)."""
+        True where LTPs may drive this step (every robot with ``engage=always``)."""
         cfg = self.config
         improved = to_goal < self._best - cfg.stall_progress
         self._best = torch.where(improved, to_goal, self._best)
         self._since = torch.where(improved, 0, self._since + 1)
         if cfg.engage == "always":
             return torch.ones_like(improved)
-        return self._since >= cfg.stall_steps
+        stalled = self._since >= cfg.stall_steps
+        return stalled if cfg.stall_release else self._armed | stalled
 
     def _write(self, td: TensorDictBase, out: dict) -> TensorDictBase:
         dtype = td.get(self.goal_polar_key).dtype
