@@ -465,3 +465,20 @@ def test_pull_back_in_the_transform_leaves_no_new_point_near_a_return():
     points = mem.xy[0][mem.valid[0]].numpy()
     assert len(points) > 3
     assert arena.clearance(points).min() >= 0.5 - 0.03
+
+
+def test_while_the_goal_drives_the_policy_sees_exactly_the_plain_observation():
+    """engage=stalled before any stall: the observation is the plain stack's, bit for bit
+    (so the same policy drives the same episode until LTPs engage)."""
+    arena = make_arena(boxes=[(0.0, 2.0, 3.0, 0.1, 0.0)], half=6.0)
+    plain = TransformedEnv(fixed_env(arena, (-4.0, 0.0, 0.3), (4.5, -0.5)),
+                           Compose(nav_observation(), LocalOptimumDetector()))
+    env, _ = ltp_env(arena, (-4.0, 0.0, 0.3), (4.5, -0.5),
+                     config=LTPConfig(engage="stalled", stall_steps=30))
+    a, b = plain.reset(), env.reset()
+    for _ in range(40):
+        assert torch.equal(a["observation"], b["observation"])
+        assert not b["ltp", "engaged"].any()
+        action = torch.tensor([[0.8, -0.1]])
+        a["action"], b["action"] = action, action.clone()
+        a, b = plain.step(a)["next"], env.step(b)["next"]

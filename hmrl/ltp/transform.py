@@ -208,7 +208,6 @@ class LTPGoal(Transform):
             "human": alive[:, None],
             "override": (alive & (self._human != best))[:, None],
             "pressed": pressed[:, None],
-            "global_goal_polar": goal_polar(pose, goal),
             "goal_polar": goal_polar(pose, target),
         }
 
@@ -225,8 +224,14 @@ class LTPGoal(Transform):
         return stalled if cfg.stall_release else self._armed | stalled
 
     def _write(self, td: TensorDictBase, out: dict) -> TensorDictBase:
-        dtype = td.get(self.goal_polar_key).dtype
-        td.set(self.goal_polar_key, out["goal_polar"].to(dtype))
+        # where the goal drives, the policy sees the env's own goal_polar, bit for bit: a
+        # recomputed one differs in the last digits and the episode would drift from the
+        # same policy's without LTPs
+        original = td.get(self.goal_polar_key)
+        out["global_goal_polar"] = original.clone()
+        out["goal_polar"] = torch.where(out["engaged"], out["goal_polar"].to(original.dtype),
+                                        original)
+        td.set(self.goal_polar_key, out["goal_polar"])
         for key in _OUT:
             td.set((self.prefix, key), out[key])
         return td
