@@ -88,7 +88,7 @@ def main(argv: list[str] | None = None) -> int:
     panels = []
     for family in args.families:
         only, every, total = Counter(), Counter(), 0
-        examples = []
+        candidates: dict[str, list[dict]] = {}  # LTP-only failures by mechanism
         for ltp_dir, plain_dir in zip(args.ltp, args.plain, strict=True):
             failures, traces, plain_traces, scenarios, n = _family(ltp_dir, plain_dir, family)
             total += n
@@ -96,13 +96,19 @@ def main(argv: list[str] | None = None) -> int:
                 every[mechanism] += 1
                 if plain_solved:
                     only[mechanism] += 1
-                    if len(examples) < args.examples:
-                        examples.append({
-                            "arena": scenarios[j].arena, "goal": scenarios[j].goal,
-                            "trace": traces[j], "plain": plain_traces[j]["pose"],
-                            "title": f"{family} {ltp_dir.name} ep {j}: {outcome}, "
-                                     f"{mechanism.replace('_', ' ')}"})
-        panels += examples
+                    candidates.setdefault(mechanism, []).append({
+                        "arena": scenarios[j].arena, "goal": scenarios[j].goal,
+                        "trace": traces[j], "plain": plain_traces[j]["pose"],
+                        "title": f"{family}, {ltp_dir.name}, ep {j}:\n{outcome}, "
+                                 f"{mechanism.replace('_', ' ')}"})
+        # the first example of each of the most frequent mechanisms, then more of them
+        ranked = [m for m, _ in only.most_common()]
+        for k in range(args.examples):
+            for m in ranked:
+                if sum(p["title"].startswith(f"{family},") for p in panels) >= args.examples:
+                    break
+                if k < len(candidates[m]):
+                    panels.append(candidates[m][k])
         cells = [f"{only[m]} / {every[m]}" for m in MECHANISMS]
         lines.append(f"| {family} | {total} | {sum(every.values())} | {sum(only.values())} | "
                      + " | ".join(cells) + " |")
