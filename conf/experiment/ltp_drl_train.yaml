@@ -21,6 +21,10 @@ train:
   eval_episodes: 50
   eval_first_scenario: 100000  # monitor on the tuning range, not on the reported scenarios
   torch_threads: 2
+ltp:                           # Algorithm 2 as written: LTPs drive whenever the goal does not
+  engage: always               # (the setting these runs were measured with; ltp=tuned now
+  pull_back: false             # engages them only after a stall)
+  obstacle_clearance: 0.4
 algo:
   init_random_frames: 0        # the policy acts from the start
   sigma_init: 0.1              # the H-MCDM run's final exploration std, kept

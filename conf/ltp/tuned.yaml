@@ -1,9 +1,20 @@
-# The paper's LTP settings with the weights swapped towards the goal (w1 = 0.7, w2 = 1.3):
-# chosen on evaluation scenarios 0-199 of env=trap_field with the H-MCDM policy, where Table 1's
-# w1 = 1.3, w2 = 0.7 made the robot wander and collide (docs/results.md, "Choosing the LTP
-# defaults"). The default of ltp_drl and hmdrl; ltp=paper is Table 1.
+# hmrl's LTP defaults: the paper's LTP settings (Table 1) with three changes, each chosen by an
+# experiment on scenarios disjoint from the reported ones (docs/results.md):
+# - the weights swapped towards the goal (w1 = 0.7, w2 = 1.3): on evaluation scenarios 0-199 of
+#   env=trap_field Table 1's w1 = 1.3, w2 = 0.7 made the robot wander and collide ("Choosing
+#   the LTP defaults");
+# - engage: stalled, stall_steps: 25 (2.5 s without 0.2 m of new progress towards the goal):
+#   LTPs drive only while the policy is stuck; always-on LTPs cost the policies that cope
+#   ("When LTPs engage", tuning range 100000-100099 of the five suite families);
+# - pull_back with obstacle_clearance 0.5 m (collision 0.35 m + 0.15 m): points are kept clear
+#   of obstacles instead of lying on the free space's boundary (same experiment).
+# The default of ltp_drl and hmdrl; ltp=paper is Table 1 (LTPs always engaged).
 defaults:
   - paper
   - _self_
 w1: 0.7
 w2: 1.3
+engage: stalled
+stall_steps: 25
+pull_back: true
+obstacle_clearance: 0.5
