@@ -7,6 +7,7 @@
         [--scenario 0] [overrides: env=trap_field experiment=ltp_drl ...]   # Fig. 12
     python scripts/plot.py seeds --results docs/results --label A B ... --out FIG [--arena ...]
     python scripts/plot.py curves LABEL=RUN_DIR ... --out FIG [--x frames|minutes] [--target 0.9]
+    python scripts/plot.py suite --results DIR --label A B ... --arena F1 F2 ... --out FIG
 
 RUN_DIR holds a training ``metrics.csv``; EVAL_DIR is an ``hmrl-eval`` output folder. Several
 folders per label (the seeds of a variant): ``LABEL=DIR1,DIR2`` or a quoted glob
@@ -79,6 +80,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--label", nargs="+", required=True)
     p.add_argument("--arena", nargs="*", default=None)
     p.add_argument("--out", required=True)
+    p = sub.add_parser("suite")
+    p.add_argument("--results", default="docs/results/suite")
+    p.add_argument("--label", nargs="+", required=True)
+    p.add_argument("--arena", nargs="+", required=True)
+    p.add_argument("--out", required=True)
     args, extra = parser.parse_known_args(argv)
     if args.figure == "trajectory":
         args.overrides = [*args.overrides, *extra]
@@ -91,6 +97,17 @@ def main(argv: list[str] | None = None) -> int:
 
     if args.figure == "seeds":
         print(*plots.seed_success(args.results, args.label, args.out, args.arena))
+        return 0
+    if args.figure == "suite":
+        from hmrl.reporting import aggregate, load_evaluations
+
+        records = [r for r in load_evaluations(args.results)
+                   if r.label in args.label and r.arena in args.arena]
+        rows = sorted(aggregate(records), key=lambda r: (args.arena.index(r.arena),
+                                                          args.label.index(r.label)))
+        if not rows:
+            parser.error(f"no evaluation of {args.label} on {args.arena} in {args.results}")
+        print(*plots.suite_success(rows, args.out))
         return 0
     if args.figure == "curves":
         print(*plots.learning_curves(_pairs(args.runs), args.out, args.x, args.target))
