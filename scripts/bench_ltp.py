@@ -6,7 +6,11 @@ stack and the standard stack with ``LTPGoal`` first. Rounds are interleaved so t
 machine affects both alike; it prints the median ms per step of each and the median ratio,
 and the time spent inside ``LTPGoal`` itself (wrapped timer).
 
-Run: ``python scripts/bench_ltp.py [--robots 1 8 25] [--rounds 5] [--seconds 1.0] [--seed 0]``.
+``--ltp tuned`` times hmrl's defaults (``conf/ltp/tuned.yaml``: engagement after a stall,
+pulled-back points) instead of Table 1's settings (``paper``, the default).
+
+Run: ``python scripts/bench_ltp.py [--robots 1 8 25] [--rounds 5] [--seconds 1.0] [--seed 0]
+[--ltp paper|tuned]``.
 """
 
 from __future__ import annotations
@@ -24,14 +28,18 @@ def main() -> None:
     from torchrl.envs.utils import ExplorationType, set_exploration_type
 
     from hmrl.envs import make_env
-    from hmrl.ltp import LTPConfig, LTPGoal
+    from hmrl.ltp import LTPGoal
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--robots", type=int, nargs="+", default=[1, 8, 25])
     parser.add_argument("--rounds", type=int, default=5)
     parser.add_argument("--seconds", type=float, default=1.0)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--ltp", choices=("paper", "tuned"), default="paper")
     args = parser.parse_args()
+    from hmrl.experiment import compose
+
+    config = compose([f"ltp={args.ltp}"]).ltp
     torch.set_num_threads(1)
     actor = Path(__file__).resolve().parents[1] / "docs/results/basic_drl_seed0/actor.pt"
     if actor.exists():
@@ -43,12 +51,13 @@ def main() -> None:
 
         policy = GapFollowerPolicy()
     print(f"host: {platform.node()} ({platform.processor() or platform.machine()}), "
-          f"torch threads 1, policy {'Basic-DRL' if actor.exists() else 'gap follower'}")
+          f"torch threads 1, policy {'Basic-DRL' if actor.exists() else 'gap follower'}, "
+          f"ltp={args.ltp}")
     print(f"{'N':>4} {'plain ms/step':>14} {'LTP ms/step':>12} {'LTPGoal ms':>11} {'ratio':>6}")
     for n in args.robots:
         plain = make_env(n, seed=args.seed)
         ltp_env = make_env(n, seed=args.seed)
-        transform = LTPGoal(LTPConfig(enabled=True))
+        transform = LTPGoal(config)
         ltp_env.insert_transform(0, transform)
         spent = [0.0]
         inner = transform._update

@@ -144,10 +144,16 @@ def pull_back(points: torch.Tensor, origin: torch.Tensor, hits: torch.Tensor,
     if m == 0:
         return points, torch.zeros(n, 0, dtype=torch.bool)
     f = torch.tensor(fractions, dtype=points.dtype)
-    tried = origin[:, :, None, :] + f[:, None] * (points - origin)[:, :, None, :]  # [N,M,F,2]
-    clear = nearest_distance(tried.reshape(n, -1, 2), hits, hits_valid).reshape(n, m, -1)
-    ok = clear >= clearance
-    first = ok.to(torch.int8).argmax(-1)  # the largest fraction that keeps the clearance
-    moved = torch.gather(tried, 2, first[..., None, None].expand(n, m, 1, 2)).squeeze(2)
-    found = ok.any(-1)
-    return torch.where(found[..., None], moved, points), found
+    offset = points - origin
+    placed = origin + f[0] * offset  # the first fraction (1.0: the point itself)
+    found = nearest_distance(placed, hits, hits_valid) >= clearance
+    robot, index = (~found).nonzero(as_tuple=True)  # only these need moving
+    if robot.numel():
+        tried = (origin[robot] + f[1:, None] * offset[robot, index][:, None, :])  # [K, F-1, 2]
+        ok = nearest_distance(tried, hits[robot], hits_valid[robot]) >= clearance
+        first = ok.to(torch.int8).argmax(-1)  # the largest fraction that keeps the clearance
+        moved = tried[torch.arange(len(robot)), first]
+        some = ok.any(-1)
+        placed[robot, index] = torch.where(some[:, None], moved, placed[robot, index])
+        found[robot, index] = some
+    return torch.where(found[..., None], placed, points), found

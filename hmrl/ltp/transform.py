@@ -245,18 +245,32 @@ class LTPGoal(Transform):
         if self.memory is None or self.memory.valid.shape[0] != n or self._out is None:
             self._blank_state(n)
             mask = torch.ones(n, dtype=torch.bool)
-        keep = ~mask
-        saved = self._state() if keep.any() else None
-        self.memory.clear(mask)
-        self.spent.clear(mask)
-        self._selected[mask], self._steps_on[mask], self._human[mask] = -1, 0, -1
-        self._best[mask], self._since[mask], self._armed[mask] = torch.inf, 0, False
-        out = self._update(tensordict_reset, None)
-        if saved is not None:  # robots that did not reset keep their state and outputs
-            self._merge_state(saved, keep)
-            out = {k: torch.where(_expand(keep, v), self._out[k], v) for k, v in out.items()}
+        if mask.all():
+            self._blank_state(n)
+            out = self._update(tensordict_reset, None)
+        else:  # update only the robots that reset, from a blank state; the others keep theirs
+            rows = mask.nonzero().squeeze(-1)
+            kept = self._state()
+            self._blank_state(len(rows))
+            fresh_out = self._update(tensordict_reset[rows], None)
+            fresh = self._state()
+            self._blank_state(n)
+            self._merge_state(kept, torch.ones(n, dtype=torch.bool))
+            self._put_rows(fresh, rows)
+            out = {k: v.clone() for k, v in self._out.items()}
+            for k, v in fresh_out.items():
+                out[k][rows] = v.to(out[k].dtype)
         self._out = out
         return self._write(tensordict_reset, out)
+
+    def _put_rows(self, sub: dict, rows: torch.Tensor) -> None:
+        """Write a state of ``len(rows)`` robots (:meth:`_state`) into those rows."""
+        m = self.memory
+        m.xy[rows], m.valid[rows], m.near_obstacle[rows] = sub["xy"], sub["valid"], sub["near"]
+        self.spent.xy[rows], self.spent.valid[rows] = sub["spent_xy"], sub["spent_valid"]
+        for name in ("selected", "steps_on", "human", "shown", "shown_ok", "best", "since",
+                     "armed"):
+            getattr(self, "_" + name)[rows] = sub[name]
 
     def _step(self, tensordict: TensorDictBase, next_tensordict: TensorDictBase
               ) -> TensorDictBase:
@@ -340,7 +354,3 @@ def _compact(xy: torch.Tensor, valid: torch.Tensor) -> tuple[torch.Tensor, torch
     order = order[:, :m]
     return torch.gather(xy, 1, order[..., None].expand(*order.shape, 2)), \
         torch.gather(valid, 1, order)
-
-
-def _expand(mask: torch.Tensor, like: torch.Tensor) -> torch.Tensor:
-    return mask.reshape(mask.shape[0], *([1] * (like.ndim - 1)))
