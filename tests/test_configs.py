@@ -39,3 +39,37 @@ def test_bad_override_fails_by_name():
         compose_env("+env.lidar.num_beam=90")
     with pytest.raises(ConfigError, match="lidar.num_beams"):
         compose_env("env.lidar.num_beams=190")
+
+
+@pytest.mark.parametrize(("overrides", "message"), [
+    ({"resume": "no"}, "resume must be true or false, got 'no'"),
+    ({"train": {"save_buffer": "maybe"}}, "train.save_buffer must be true or false"),
+    ({"algo": {"batch_size": 2.5}}, "algo.batch_size must be an integer, got 2.5"),
+    ({"algo": {"policy_delay": 1.5}}, "algo.policy_delay must be an integer"),
+    ({"seed": "abc"}, "seed must be an integer"),
+    ({"eval": {"num_robots": True}}, "eval.num_robots must be an integer, got True"),
+    ({"ltp": {"w1": "big"}}, "ltp.w1 must be a number"),
+    ({"eval": {"checkpoint": 3}}, "eval.checkpoint must be a string or null"),
+])
+def test_values_of_the_wrong_type_fail_by_name(overrides, message):
+    from hmrl.training.config import RunConfig
+
+    with pytest.raises(ConfigError, match=message.replace(".", r"\.").replace("(", r"\(")):
+        from_dict(RunConfig, overrides)
+
+
+def test_numbers_and_lists_of_the_right_type_pass():
+    from hmrl.training.config import RunConfig
+
+    cfg = from_dict(RunConfig, {"ltp": {"w1": 1, "obstacle_clearance": 0.5}, "seed": 3,
+                                "eval": {"checkpoint": None}})
+    assert cfg.ltp.w1 == 1 and cfg.seed == 3  # an int where a number belongs is a number
+
+
+def test_list_values_are_checked_item_by_item():
+    from hmrl.training.config import RunConfig
+
+    with pytest.raises(ConfigError, match="model.actor_widths must be a list of integers"):
+        from_dict(RunConfig, {"model": {"actor_widths": [1.5, 2]}})
+    with pytest.raises(ConfigError, match="model.critic_widths must be a list of 2"):
+        from_dict(RunConfig, {"model": {"critic_widths": [10]}})
