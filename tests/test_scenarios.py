@@ -109,12 +109,39 @@ def test_occupancy_to_boxes_covers_exactly():
     ("size: [4, 4]\nobstacles: [a: [\n", "not valid YAML"),
     ("image: missing.png\nresolution: 0.05\norigin: [0, 0, 0]\n", "image not found"),
     ("- 1\n- 2\n", "mapping"),
+    # values of the wrong type are refused, not reinterpreted (issue 19)
+    ('size: "55"\nobstacles: []\n', r"size must be a list of 2 numbers, got '55'"),
+    ('size: [4, 4]\nobstacles:\n  - {type: box, center: "12", size: [1, 1]}\n',
+     r"obstacles\[0\]\.center must be a list of 2 numbers"),
+    ('size: [4, 4]\nwalls: "false"\nobstacles: []\n', "walls must be true or false"),
+    ("size: [4, 4]\nwall_thickness: -0.1\nobstacles: []\n", "wall_thickness must be > 0"),
+    ("size: [4, 4]\nobstacles:\n  - {type: cylinder, center: [0, 0], radius: north}\n",
+     r"obstacles\[0\]\.radius must be a finite number, got 'north'"),
+    ("size: [4, 4]\nobstcles: []\nobstacles: []\n", r"unknown key\(s\) \['obstcles'\]"),
+    ("size: [4, 4]\nobstacles:\n  - {type: box, center: [0, 0], size: [1, 1], yaww: 1}\n",
+     r"unknown key\(s\) \['yaww'\] in obstacles\[0\]"),
+    ("size: [4, 4]\nbounds: [0, 0, 4, 4]\nobstacles: []\n", "either 'size' or 'bounds'"),
+    ("size: [4, 4]\ngoal: [5, 0]\nobstacles: []\n", "goal .* lies outside the map's bounds"),
 ])
 def test_broken_map_files_fail_by_name(tmp_path, text, match):
     path = tmp_path / "bad.yaml"
     path.write_text(text)
     with pytest.raises(MapError, match=match):
         load_map(path)
+
+
+def test_unreadable_map_files_fail_by_name(tmp_path):
+    (tmp_path / "latin1.yaml").write_bytes("name: caf\xe9\n".encode("latin-1"))
+    with pytest.raises(MapError, match="latin1.yaml: not UTF-8"):
+        load_map(tmp_path / "latin1.yaml")
+    (tmp_path / "m.pgm").write_bytes(b"P5\n10 nonsense\n255\n" + bytes(100))
+    (tmp_path / "m.yaml").write_text("image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n")
+    with pytest.raises(MapError, match="cannot read image"):
+        load_map(tmp_path / "m.yaml")
+    Image.fromarray(np.full((10, 10), 255, dtype=np.uint8)).save(tmp_path / "ok.png")
+    (tmp_path / "inf.yaml").write_text("image: ok.png\nresolution: .inf\norigin: [0, 0, 0]\n")
+    with pytest.raises(MapError, match="resolution must be a finite number, got inf"):
+        load_map(tmp_path / "inf.yaml")
 
 
 def test_map_file_not_found_and_no_free_cell(tmp_path):

@@ -417,11 +417,21 @@ def _require(doc: dict, key: str, path: Path, kind: str):
     return doc[key]
 
 
+def _is_number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _number(value, what: str, path: Path) -> float:
+    """A finite number (a YAML int or float; not a string, not a bool)."""
+    if not _is_number(value) or not math.isfinite(value):
+        raise MapError(f"{path}: {what} must be a finite number, got {value!r}")
+    return float(value)
+
+
 def _vector(value, n: int, what: str, path: Path) -> list[float]:
-    try:
-        out = [float(v) for v in value]
-    except (TypeError, ValueError):
-        raise MapError(f"{path}: {what} must be a list of {n} numbers, got {value!r}") from None
+    if not isinstance(value, (list, tuple)) or not all(_is_number(v) for v in value):
+        raise MapError(f"{path}: {what} must be a list of {n} numbers, got {value!r}")
+    out = [float(v) for v in value]
     if len(out) != n or not all(math.isfinite(v) for v in out):
         raise MapError(f"{path}: {what} must be a list of {n} finite numbers, got {value!r}")
     return out
@@ -433,20 +443,39 @@ def load_map(path: str | Path) -> FixedMap:
     if not path.is_file():
         raise MapError(f"map file not found: {path}")
     try:
-        doc = yaml.safe_load(path.read_text())
+        doc = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except UnicodeDecodeError as err:
+        raise MapError(f"{path}: not UTF-8 text ({err.reason} at byte {err.start})") from None
     except yaml.YAMLError as err:
         raise MapError(f"{path}: not valid YAML ({err})") from None
     if not isinstance(doc, dict):
         raise MapError(f"{path}: expected a YAML mapping at the top level")
     fm = _load_occupancy_map(doc, path) if "image" in doc else _load_primitive_map(doc, path)
+    xmin, ymin, xmax, ymax = fm.arena.bounds
     for label, n in (("start", 3), ("goal", 2)):
         if doc.get(label) is not None:
             value = _vector(doc[label], n, label, path)
+            if not (xmin <= value[0] <= xmax and ymin <= value[1] <= ymax):
+                raise MapError(f"{path}: {label} ({value[0]}, {value[1]}) lies outside the "
+                               f"map's bounds {tuple(fm.arena.bounds)}")
             fm = dataclasses.replace(fm, **{label: tuple(value)})
     return fm
 
 
+_PRIMITIVE_KEYS = {"obstacles", "size", "bounds", "walls", "wall_thickness", "name", "start",
+                   "goal"}
+_OBSTACLE_KEYS = {"box": {"type", "center", "size", "yaw"},
+                  "cylinder": {"type", "center", "radius"}}
+
+
+def _known_keys(doc: dict, known: set[str], where: str, path: Path) -> None:
+    unknown = sorted(str(k) for k in set(doc) - known)
+    if unknown:
+        raise MapError(f"{path}: unknown key(s) {unknown} in {where}; known: {sorted(known)}")
+
+
 def _load_primitive_map(doc: dict, path: Path) -> FixedMap:
+    _known_keys(doc, _PRIMITIVE_KEYS, "the map", path)
     obstacles = _require(doc, "obstacles", path, "a primitives map")
     if not isinstance(obstacles, list):
         raise MapError(f"{path}: 'obstacles' must be a list")
@@ -457,20 +486,25 @@ def _load_primitive_map(doc: dict, path: Path) -> FixedMap:
         if not isinstance(ob, dict):
             raise MapError(f"{path}: {where} must be a mapping")
         kind = _require(ob, "type", path, where)
+        if kind in _OBSTACLE_KEYS:
+            _known_keys(ob, _OBSTACLE_KEYS[kind], where, path)
         cx, cy = _vector(_require(ob, "center", path, where), 2, f"{where}.center", path)
         if kind == "box":
             sx, sy = _vector(_require(ob, "size", path, where), 2, f"{where}.size", path)
             if sx <= 0 or sy <= 0:
                 raise MapError(f"{path}: {where}.size must be positive, got {[sx, sy]}")
-            boxes.append(_box_row(cx, cy, sx, sy, float(ob.get("yaw", 0.0))))
+            boxes.append(_box_row(cx, cy, sx, sy, _number(ob.get("yaw", 0.0),
+                                                          f"{where}.yaw", path)))
         elif kind == "cylinder":
-            r = float(_require(ob, "radius", path, where))
+            r = _number(_require(ob, "radius", path, where), f"{where}.radius", path)
             if r <= 0:
                 raise MapError(f"{path}: {where}.radius must be positive, got {r}")
             cylinders.append([cx, cy, r])
         else:
             raise MapError(f"{path}: {where}.type must be 'box' or 'cylinder', got {kind!r}")
     size = doc.get("size")
+    if size is not None and doc.get("bounds") is not None:
+        raise MapError(f"{path}: give either 'size' or 'bounds', not both")
     if size is not None:
         sx, sy = _vector(size, 2, "size", path)
         bounds = (-sx / 2, -sy / 2, sx / 2, sy / 2)
@@ -481,8 +515,14 @@ def _load_primitive_map(doc: dict, path: Path) -> FixedMap:
                        "'bounds: [xmin, ymin, xmax, ymax]'")
     if bounds[2] <= bounds[0] or bounds[3] <= bounds[1]:
         raise MapError(f"{path}: empty bounds {bounds}")
-    if doc.get("walls", True):
-        boxes += boundary_walls(*bounds, float(doc.get("wall_thickness", 0.15)))
+    walls = doc.get("walls", True)
+    if not isinstance(walls, bool):
+        raise MapError(f"{path}: walls must be true or false, got {walls!r}")
+    thickness = _number(doc.get("wall_thickness", 0.15), "wall_thickness", path)
+    if thickness <= 0:
+        raise MapError(f"{path}: wall_thickness must be > 0 m, got {thickness}")
+    if walls:
+        boxes += boundary_walls(*bounds, thickness)
     return FixedMap(_arena(boxes, cylinders, bounds, str(doc.get("name", path.stem))))
 
 
@@ -514,20 +554,24 @@ def _load_occupancy_map(doc: dict, path: Path) -> FixedMap:
     image_path = path.parent / str(doc["image"])
     if not image_path.is_file():
         raise MapError(f"{path}: image not found: {image_path}")
-    resolution = float(_require(doc, "resolution", path, "a map_server map"))
+    resolution = _number(_require(doc, "resolution", path, "a map_server map"), "resolution",
+                         path)
     if not resolution > 0:
         raise MapError(f"{path}: resolution must be > 0 m/cell, got {resolution}")
     ox, oy, oyaw = _vector(_require(doc, "origin", path, "a map_server map"), 3, "origin", path)
-    occ_t = float(doc.get("occupied_thresh", 0.65))
-    free_t = float(doc.get("free_thresh", 0.196))
+    occ_t = _number(doc.get("occupied_thresh", 0.65), "occupied_thresh", path)
+    free_t = _number(doc.get("free_thresh", 0.196), "free_thresh", path)
     if not 0 <= free_t <= occ_t <= 1:
         raise MapError(f"{path}: need 0 <= free_thresh <= occupied_thresh <= 1, "
                        f"got {free_t}, {occ_t}")
     try:
         pixels = np.asarray(Image.open(image_path).convert("L"), dtype=np.float64) / 255.0
-    except OSError as err:
+    except (OSError, ValueError) as err:  # PIL: OSError, or ValueError for a broken header
         raise MapError(f"{path}: cannot read image {image_path} ({err})") from None
-    p_occ = pixels if int(doc.get("negate", 0)) else 1.0 - pixels
+    negate = doc.get("negate", 0)
+    if negate not in (0, 1) or isinstance(negate, float):
+        raise MapError(f"{path}: negate must be 0 or 1, got {negate!r}")
+    p_occ = pixels if negate else 1.0 - pixels
     # Unknown cells (between the thresholds) are obstacles: the robot must not plan through them.
     blocked = p_occ > free_t
     if not (~blocked).any():
