@@ -23,7 +23,7 @@ hydra:
       override_dirname:   # eval.yaml's list plus the bench protocol keys (keep in step)
         exclude_keys: [seed, experiment, env, logger.progress_bar, hydra.sweep.dir,
                        eval.out_dir, eval.checkpoint, hydra/launcher, hydra.launcher.n_jobs,
-                       train.torch_threads, ablation, eval.epochs, eval.episodes_per_epoch,
+                       train.torch_threads, eval.torch_threads, ablation, eval.epochs, eval.episodes_per_epoch,
                        eval.num_robots, name, eval.scripted, bench.episodes, bench.epochs,
                        bench.families,
                        bench.trajectories, bench.label]

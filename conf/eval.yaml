@@ -15,5 +15,5 @@ hydra:
       override_dirname:   # config.yaml's list plus env and the protocol size (keep in step)
         exclude_keys: [seed, experiment, env, logger.progress_bar, hydra.sweep.dir,
                        eval.out_dir, eval.checkpoint, hydra/launcher, hydra.launcher.n_jobs,
-                       train.torch_threads, ablation, eval.epochs, eval.episodes_per_epoch,
+                       train.torch_threads, eval.torch_threads, ablation, eval.epochs, eval.episodes_per_epoch,
                        eval.num_robots]

@@ -79,16 +79,24 @@ def evaluate_run(cfg, out_dir: str | Path, progress: bool | None = None) -> dict
     """Evaluate ``cfg``'s policy by its ``eval`` protocol and write ``episodes.csv``,
     ``epochs.csv``, ``summary.json`` and ``eval_config.json`` into ``eval.out_dir`` (when
     set) or ``out_dir``. Returns the summary with the policy's name."""
+    import torch
+
     from hmrl.config import to_dict
     from hmrl.evaluation import evaluate
 
     policy = load_policy(cfg)
     with_human = cfg.eval.with_human or cfg.fusion.mode == "human_only"
-    result = evaluate(policy, cfg.env, cfg.eval.epochs, cfg.eval.episodes_per_epoch,
-                      cfg.eval.num_robots, seed=cfg.seed,
-                      progress=cfg.logger.progress_bar if progress is None else progress,
-                      fusion=cfg.fusion if with_human else None, human=cfg.human, ltp=cfg.ltp,
-                      first_scenario=cfg.eval.first_scenario, trace=cfg.eval.trace)
+    threads = torch.get_num_threads()
+    torch.set_num_threads(cfg.eval.torch_threads)
+    try:
+        result = evaluate(policy, cfg.env, cfg.eval.epochs, cfg.eval.episodes_per_epoch,
+                          cfg.eval.num_robots, seed=cfg.seed,
+                          progress=cfg.logger.progress_bar if progress is None else progress,
+                          fusion=cfg.fusion if with_human else None, human=cfg.human,
+                          ltp=cfg.ltp, first_scenario=cfg.eval.first_scenario,
+                          trace=cfg.eval.trace)
+    finally:
+        torch.set_num_threads(threads)
     target = Path(cfg.eval.out_dir) if cfg.eval.out_dir else Path(out_dir)
     result.write(target)
     # what produced these numbers (checkpoint, env noise seed, env/fusion/human/LTP settings)

@@ -77,3 +77,31 @@ def test_first_scenario_shifts_the_scenario_range():
     assert [[ep[k] for k in keys] for ep in tail.episodes] == \
         [[ep[k] for k in keys] for ep in whole.episodes[2:]]
     assert [ep["return"] for ep in tail.episodes] != [ep["return"] for ep in whole.episodes[:3]]
+
+
+def test_evaluation_runs_with_the_configured_torch_threads(tmp_path, monkeypatch):
+    """hmrl-eval fixes torch's thread count (outcomes depend on it) and restores it after."""
+    import torch
+
+    import hmrl.evaluation
+    from hmrl.evaluation import EvaluationResult
+    from hmrl.experiment import compose, evaluate_run
+
+    seen = []
+
+    def fake(*args, **kwargs):
+        seen.append(torch.get_num_threads())
+        row = {"episode": 0, "epoch": 0, "outcome": "success", "stuck": False, "steps": 1,
+               "return": 1.0, "path_length": 0.1}
+        return EvaluationResult([row], [{"epoch": 0, "success_rate": 1.0}])
+
+    monkeypatch.setattr(hmrl.evaluation, "evaluate", fake)
+    before = torch.get_num_threads()
+    torch.set_num_threads(2)
+    try:
+        cfg = compose(["eval.scripted=gap_follower", "eval.torch_threads=1"],
+                      config_name="eval")
+        evaluate_run(cfg, tmp_path)
+        assert seen == [1] and torch.get_num_threads() == 2
+    finally:
+        torch.set_num_threads(before)

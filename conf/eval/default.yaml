@@ -7,4 +7,5 @@ out_dir: null
 with_human: false
 scripted: null      # or gap_follower: the scripted reference controller
 first_scenario: 0   # scenarios first_scenario + 0, 1, ...: reports use 0; tune on e.g. 100000
+torch_threads: 1    # torch threads while evaluating: fixed, so outcomes do not depend on the cores
 trace: false        # also write traces.npz: poses and LTP targets per step of every episode

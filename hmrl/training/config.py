@@ -154,7 +154,10 @@ class EvalConfig:
     ``scripted: gap_follower`` evaluates the scripted reference controller instead of a
     checkpoint. ``first_scenario`` shifts the scenario range (reported results use 0; tune
     on a disjoint range, e.g. 100000). ``trace``: also write ``traces.npz``, every episode's
-    poses and (with LTPs) the target in force per step (for :mod:`hmrl.ltp.diagnosis`)."""
+    poses and (with LTPs) the target in force per step (for :mod:`hmrl.ltp.diagnosis`).
+    ``torch_threads``: torch's intra-op threads while evaluating (fixed, because a policy's
+    float results, and so rare outcomes, depend on it; 1 is also the fastest for these
+    networks)."""
 
     epochs: int = 20
     episodes_per_epoch: int = 50
@@ -165,9 +168,11 @@ class EvalConfig:
     scripted: str | None = None
     first_scenario: int = 0
     trace: bool = False
+    torch_threads: int = 1
 
     def __post_init__(self) -> None:
-        check_positive("eval", self, ("epochs", "episodes_per_epoch", "num_robots"))
+        check_positive("eval", self, ("epochs", "episodes_per_epoch", "num_robots",
+                                      "torch_threads"))
         if self.first_scenario < 0:
             raise ValueError("eval.first_scenario must be >= 0")
         if self.scripted not in (None, "gap_follower"):
