@@ -99,7 +99,21 @@ def test_record_then_replay_gives_the_same_commands(tmp_path):
         again = replay.command(None, torch.zeros(3, 2), torch.zeros(3, 1))
         torch.testing.assert_close(again.action, cmd.action)
         assert again.active.tolist() == cmd.active.tolist()
-    assert not replay.command(None, torch.zeros(3, 2), torch.zeros(3, 1)).active.any()
+    with pytest.warns(UserWarning, match="ran out after 3 steps"):
+        assert not replay.command(None, torch.zeros(3, 2), torch.zeros(3, 1)).active.any()
+    # a recorder killed mid-write leaves a torn last line: dropped with a warning
+    lines = (tmp_path / "s.jsonl").read_text().splitlines()
+    torn = tmp_path / "torn.jsonl"
+    torn.write_text("\n".join(lines) + "\n" + lines[-1][: len(lines[-1]) // 2])
+    with pytest.warns(UserWarning, match="line 5 is cut short"):
+        assert len(ReplayOperator(torn)._steps) == 3
+    # a broken line elsewhere is an error naming the file and the line
+    broken = tmp_path / "broken.jsonl"
+    broken.write_text("\n".join([lines[0], "{oops", *lines[1:]]) + "\n")
+    with pytest.raises(ValueError, match="broken.jsonl, line 2: not a JSON record"):
+        ReplayOperator(broken)
+    with pytest.raises(ValueError, match="replay file not found"):
+        ReplayOperator(tmp_path / "none.jsonl")
 
 
 def test_simulated_operator_config_rejects_bad_values():

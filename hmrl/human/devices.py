@@ -238,13 +238,32 @@ class RecordingOperator:
 
 
 class ReplayOperator:
-    """Plays back a :class:`RecordingOperator` file step by step; inactive once it runs out."""
+    """Plays back a :class:`RecordingOperator` file step by step; inactive once it runs out
+    (with a warning). A torn last line (a recorder killed mid-write) is dropped with a
+    warning; a broken line elsewhere is an error naming the file and the line."""
 
     def __init__(self, path: str | Path) -> None:
-        lines = [json.loads(x) for x in Path(path).read_text().splitlines() if x.strip()]
-        self._steps = [x for x in lines if "human_action" in x]
+        path = Path(path)
+        if not path.is_file():
+            raise ValueError(f"replay file not found: {path}")
+        raw = path.read_text().splitlines()
+        last = max((i for i, x in enumerate(raw) if x.strip()), default=-1)
+        lines = []
+        for i, text in enumerate(raw):
+            if not text.strip():
+                continue
+            try:
+                lines.append(json.loads(text))
+            except json.JSONDecodeError as err:
+                if i == last:
+                    warnings.warn(f"{path}: line {i + 1} is cut short (the recording was "
+                                  "interrupted); replaying the steps before it", stacklevel=2)
+                    continue
+                raise ValueError(f"{path}, line {i + 1}: not a JSON record ({err.msg})") from None
+        self._steps = [x for x in lines if isinstance(x, dict) and "human_action" in x]
         if not self._steps:
             raise ValueError(f"{path}: no recorded steps")
+        self._path = path
         self._next = 0
 
     def bind(self, env) -> None:
@@ -259,6 +278,10 @@ class ReplayOperator:
     def command(self, tensordict, machine_action, w_m) -> OperatorCommand:
         n = self.num_robots
         if self._next >= len(self._steps):
+            if self._next == len(self._steps):
+                warnings.warn(f"{self._path}: the recording ran out after {self._next} steps; "
+                              "the operator is inactive from here", stacklevel=2)
+                self._next += 1
             return OperatorCommand(torch.zeros(n, 2), torch.zeros(n, dtype=torch.bool),
                                    torch.full((n,), -1, dtype=torch.int64))
         step = self._steps[self._next]
