@@ -121,3 +121,13 @@ def test_simulated_operator_config_rejects_bad_values():
         SimulatedOperatorConfig(compensation="half")
     with pytest.raises(ValueError, match="map"):
         SimulatedOperator(SimulatedOperatorConfig(map="lidar"))
+
+
+def test_an_absent_gamepad_is_an_error_when_the_run_starts(monkeypatch):
+    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
+    monkeypatch.setenv("SDL_JOYSTICK_DEVICE", "/nonexistent")
+    op = GamepadOperator(index=7)  # no machine here has eight gamepads
+    with pytest.raises(RuntimeError, match="no gamepad 7 connected"):
+        op.bind(FakeEnv())
+    present = GamepadOperator(joystick=FakeJoystick([0.0, 0.0, 0.0, 0.0]))
+    present.bind(FakeEnv())  # an injected (or connected) device binds

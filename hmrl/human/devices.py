@@ -122,6 +122,12 @@ class GamepadOperator(_OneRobotOperator):
         self._joystick = joystick  # injectable (tests, custom drivers)
         self._lost = False
 
+    def bind(self, env) -> None:
+        """Also opens the gamepad: one that was asked for and is absent is an error now, not a
+        run in which the machine silently drives alone under the H-MCDM name."""
+        super().bind(env)
+        self._device()
+
     def _device(self):
         if self._joystick is None:
             import pygame
