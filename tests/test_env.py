@@ -251,3 +251,16 @@ def test_importing_hmrl_prints_no_pybullet_banner():
     out = subprocess.run([sys.executable, "-c", "import hmrl.envs.world"], capture_output=True,
                          text=True, check=True)
     assert "pybullet build time" not in out.stderr + out.stdout
+
+
+def test_a_closed_env_says_so():
+    from hmrl.envs import LidarNavEnv
+
+    env = LidarNavEnv(1, seed=0)
+    td = env.reset()
+    env.close()
+    for use in (lambda: env.rand_step(td), env.reset):
+        with pytest.raises(RuntimeError, match="LidarNavEnv is closed"):
+            use()
+    with pytest.raises(ValueError, match="num_robots must be an int"):
+        LidarNavEnv(True)

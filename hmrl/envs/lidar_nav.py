@@ -90,6 +90,7 @@ class LidarNavEnv(EnvBase):
     ) -> None:
         if not isinstance(num_robots, int) or isinstance(num_robots, bool) or num_robots < 1:
             raise ValueError(f"num_robots must be an int >= 1, got {num_robots!r}")
+        self._closed = False
         if torch.device(device).type != "cpu":
             raise ValueError(f"LidarNavEnv simulates on the CPU (pybullet); got device={device!r}"
                              ". Move data to another device in the policy or with TorchRL's "
@@ -220,6 +221,7 @@ class LidarNavEnv(EnvBase):
 
     # ------------------------------------------------------------------ TorchRL API
     def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
+        self._open()
         mask = None if tensordict is None else tensordict.get("_reset", None)
         if mask is None:
             idx = self._all
@@ -239,7 +241,12 @@ class LidarNavEnv(EnvBase):
             self._observe(idx, self._scan(idx))
         return self._output(np.zeros(self.num_robots, dtype=bool))
 
+    def _open(self) -> None:
+        if getattr(self, "_closed", False):
+            raise RuntimeError("LidarNavEnv is closed: make a new env to go on")
+
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
+        self._open()
         cfg = self.config
         command = action_to_velocity(self._checked_action(tensordict), cfg.robot.v_max,
                                      cfg.robot.w_max)
@@ -338,6 +345,7 @@ class LidarNavEnv(EnvBase):
         return self._steps.copy()
 
     def close(self, *, raise_if_closed: bool = True) -> None:
+        self._closed = True
         self.world.close()
         super().close(raise_if_closed=raise_if_closed)
 
