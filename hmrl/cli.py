@@ -64,12 +64,13 @@ def user_error_message(err: Exception) -> str | None:
     (a bug keeps its traceback). Shared by every entry point."""
     from hmrl.config import ConfigError
     from hmrl.envs import MapError, ScenarioError
+    from hmrl.locks import FolderBusyError
     from hmrl.training.checkpoint import CheckpointError
 
     if isinstance(err, ConfigError):
         return f"invalid config: {err}"
     if isinstance(err, (FileNotFoundError, FileExistsError, MapError, ScenarioError,
-                        CheckpointError)):
+                        CheckpointError, FolderBusyError)):
         return str(err)
     return None
 

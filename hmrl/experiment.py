@@ -83,23 +83,25 @@ def evaluate_run(cfg, out_dir: str | Path, progress: bool | None = None) -> dict
 
     from hmrl.config import to_dict
     from hmrl.evaluation import evaluate
+    from hmrl.locks import folder_lock
 
     policy = load_policy(cfg)
     with_human = cfg.eval.with_human or cfg.fusion.mode == "human_only"
-    threads = torch.get_num_threads()
-    torch.set_num_threads(cfg.eval.torch_threads)
-    try:
-        result = evaluate(policy, cfg.env, cfg.eval.epochs, cfg.eval.episodes_per_epoch,
-                          cfg.eval.num_robots, seed=cfg.seed,
-                          progress=cfg.logger.progress_bar if progress is None else progress,
-                          fusion=cfg.fusion if with_human else None, human=cfg.human,
-                          ltp=cfg.ltp, first_scenario=cfg.eval.first_scenario,
-                          trace=cfg.eval.trace)
-    finally:
-        torch.set_num_threads(threads)
     target = Path(cfg.eval.out_dir) if cfg.eval.out_dir else Path(out_dir)
-    result.write(target)
-    # what produced these numbers (checkpoint, env noise seed, env/fusion/human/LTP settings)
-    (target / "eval_config.json").write_text(json.dumps(to_dict(cfg), indent=2) + "\n")
+    threads = torch.get_num_threads()
+    with folder_lock(target):  # one evaluation per output folder
+        torch.set_num_threads(cfg.eval.torch_threads)
+        try:
+            result = evaluate(policy, cfg.env, cfg.eval.epochs, cfg.eval.episodes_per_epoch,
+                              cfg.eval.num_robots, seed=cfg.seed,
+                              progress=cfg.logger.progress_bar if progress is None else progress,
+                              fusion=cfg.fusion if with_human else None, human=cfg.human,
+                              ltp=cfg.ltp, first_scenario=cfg.eval.first_scenario,
+                              trace=cfg.eval.trace)
+        finally:
+            torch.set_num_threads(threads)
+        result.write(target)
+        # what produced these numbers (checkpoint, env noise seed, env/fusion/human/LTP)
+        (target / "eval_config.json").write_text(json.dumps(to_dict(cfg), indent=2) + "\n")
     name = cfg.eval.scripted or cfg.eval.checkpoint or "operator alone"
     return {"policy": name, **result.summary}

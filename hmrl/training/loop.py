@@ -283,7 +283,13 @@ def train(cfg: RunConfig, run_dir: str | Path) -> dict:
             f"algo.init_random_frames ({cfg.algo.init_random_frames}) >= train.total_frames "
             f"({cfg.train.total_frames}): the run would make no gradient update; lower "
             "algo.init_random_frames (e.g. train=smoke algo.init_random_frames=200)")
-    run_dir.mkdir(parents=True, exist_ok=True)
+    from hmrl.locks import folder_lock
+
+    with folder_lock(run_dir):  # one training per run folder
+        return _train(cfg, run_dir, ckpt_path)
+
+
+def _train(cfg: RunConfig, run_dir: Path, ckpt_path: Path) -> dict:
     torch.set_num_threads(cfg.train.torch_threads)
     torch.manual_seed(cfg.seed)
     np.random.seed(cfg.seed)  # noqa: NPY002 (libraries drawing from the global RNG)
