@@ -101,3 +101,22 @@ def test_resume_continues_the_w_m_schedule_and_memmap_buffer(tmp_path):
     # linear 0.5 -> 0.9 over 1200 frames: w_m at ~1000 frames is ~0.83, not ~0.67
     assert float(last["w_m"]) == pytest.approx(0.5 + 0.4 * 1020 / 1200, abs=0.03)
 
+
+
+def test_a_damaged_buffer_dump_resumes_with_a_refilled_buffer(tmp_path):
+    """A dump torn by a kill (its metadata empty) must not make the run unresumable."""
+    import pytest
+
+    def frames(n):
+        return [x if not x.startswith("train.total_frames=") else f"train.total_frames={n}"
+                for x in RUN]
+
+    run_dir = tmp_path / "run"
+    train(compose(frames(200)), run_dir)
+    dumps = sorted(run_dir.glob("buffer_dump_*"))
+    assert [d.name for d in dumps] == ["buffer_dump_200"]  # complete, no partial left
+    for meta in dumps[0].rglob("*.json"):
+        meta.write_text("")
+    with pytest.warns(UserWarning, match="dump unreadable"):
+        summary = train(compose([*frames(300), "resume=true"]), run_dir)
+    assert summary["frames"] >= 300

@@ -212,7 +212,11 @@ class _Run:
         dump = None
         if cfg.train.save_buffer:
             dump = f"buffer_dump_{self.counters['frames']}"
-            self.learner.buffer.dumps(run_dir / dump)
+            partial = run_dir / f"{dump}.partial"  # complete dumps only under their name
+            shutil.rmtree(partial, ignore_errors=True)
+            self.learner.buffer.dumps(partial)
+            shutil.rmtree(run_dir / dump, ignore_errors=True)
+            partial.rename(run_dir / dump)
         save_checkpoint(run_dir / CHECKPOINT, {
             "config": to_dict(cfg),
             "counters": dict(self.counters),
@@ -245,7 +249,15 @@ class _Run:
         self.eval_rows = state.get("eval_rows", 0)
         dump = state.get("buffer")
         if dump and (self.run_dir / dump).exists():
-            self.learner.buffer.loads(self.run_dir / dump)
+            try:
+                self.learner.buffer.loads(self.run_dir / dump)
+            except Exception as err:  # a damaged dump: start the buffer afresh, say so
+                import warnings
+
+                self.learner.buffer.empty()
+                warnings.warn(f"{self.run_dir / dump}: replay buffer dump unreadable ({err}); "
+                              "resuming with an empty buffer, refilled before learning",
+                              stacklevel=2)
         print(f"resumed {self.run_dir} at frame {self.counters['frames']} "
               f"({self.learner.td3.updates} updates, buffer {len(self.learner.buffer)})")
         return state
