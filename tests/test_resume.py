@@ -120,3 +120,32 @@ def test_a_damaged_buffer_dump_resumes_with_a_refilled_buffer(tmp_path):
     with pytest.warns(UserWarning, match="dump unreadable"):
         summary = train(compose([*frames(300), "resume=true"]), run_dir)
     assert summary["frames"] >= 300
+
+
+def test_resume_refuses_changed_settings_in_one_line(tmp_path):
+    import pytest
+
+    from hmrl.config import ConfigError
+    from hmrl.training.loop import config_changes
+
+    small = [x if not x.startswith("train.total_frames=") else "train.total_frames=200"
+             for x in RUN if x != "train.save_buffer=true"]
+    run_dir = tmp_path / "run"
+    train(compose(small), run_dir)
+    config = (run_dir / "config.json").read_text()
+    for change, named in (("algo.lr_actor=0.0005", "algo.lr_actor (0.001 -> 0.0005)"),
+                          ("algo.gamma=0.9", "algo.gamma"),
+                          ("model.actor_widths=[64,64]", "model.actor_widths"),
+                          ("experiment=basic_drl", "name ('hmcdm' -> 'basic_drl')")):
+        overrides = [*small, "resume=true", change]
+        if change.startswith("experiment="):
+            overrides = [change, *[x for x in overrides if not x.startswith("experiment=")]]
+        with pytest.raises(ConfigError, match="differ from the checkpoint's") as err:
+            train(compose(overrides), run_dir)
+        assert named in str(err.value)
+    assert (run_dir / "config.json").read_text() == config  # untouched by the refusals
+    # budgets and threads may change: a longer run resumes
+    assert train(compose([*small, "resume=true", "train.total_frames=300",
+                          "train.torch_threads=1"]), run_dir)["frames"] >= 300
+    assert config_changes({"a": {"b": 1}, "resume": False}, {"a": {"b": 2}, "resume": True}) \
+        == ["a.b (1 -> 2)"]

@@ -301,7 +301,47 @@ def train(cfg: RunConfig, run_dir: str | Path) -> dict:
         return _train(cfg, run_dir, ckpt_path)
 
 
+#: options a resume may change: budgets, stopping rules, logging, threads, how often files
+#: are written; everything else decides what is learned and must match the checkpoint's
+RESUMABLE_CHANGES = ("resume", "train.total_frames", "train.max_wall_minutes",
+                     "train.max_episodes", "train.stop_at_eval_success", "train.torch_threads",
+                     "train.checkpoint_every_frames", "train.save_buffer", "logger.", "eval.")
+
+
+def config_changes(saved: dict, current: dict, prefix: str = "") -> list[str]:
+    """``key (saved -> current)`` for every leaf of two config dicts that differs, except
+    :data:`RESUMABLE_CHANGES`."""
+    changes = []
+    for key in sorted(set(saved) | set(current)):
+        name = f"{prefix}{key}"
+        a, b = saved.get(key), current.get(key)
+        if isinstance(a, dict) and isinstance(b, dict):
+            changes += config_changes(a, b, f"{name}.")
+        elif a != b and not any(name == r or (r.endswith(".") and name.startswith(r))
+                                for r in RESUMABLE_CHANGES):
+            changes.append(f"{name} ({a!r} -> {b!r})")
+    return changes
+
+
+def _check_resumable(cfg: RunConfig, ckpt_path: Path) -> None:
+    from hmrl.config import ConfigError
+
+    saved = load_checkpoint(ckpt_path).get("config")
+    if saved is None:  # checkpoints written before configs were stored in them
+        return
+    changes = sorted(config_changes(saved, to_dict(cfg)),
+                     key=lambda c: (c.split(" ")[0].count("."), c))  # top-level (name) first
+    if changes:
+        shown = ", ".join(changes[:4]) + (f" and {len(changes) - 4} more" if len(changes) > 4
+                                          else "")
+        raise ConfigError(f"resume=true with settings that differ from the checkpoint's: "
+                          f"{shown}; resume with the run's own settings, or start a new run "
+                          f"folder")
+
+
 def _train(cfg: RunConfig, run_dir: Path, ckpt_path: Path) -> dict:
+    if cfg.resume:
+        _check_resumable(cfg, ckpt_path)
     torch.set_num_threads(cfg.train.torch_threads)
     torch.manual_seed(cfg.seed)
     np.random.seed(cfg.seed)  # noqa: NPY002 (libraries drawing from the global RNG)
