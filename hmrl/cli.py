@@ -17,10 +17,35 @@ def _register_resolvers() -> None:
         OmegaConf.register_new_resolver("hmrl_suffix", lambda s: f"_{s}" if s else "")
 
 
+#: launcher option -> (the Hydra plugin module it needs, how to install it)
+LAUNCHER_PLUGINS = {"ray": ("hydra_plugins.hydra_ray_launcher", 'pip install -e ".[ray]"'),
+                    "slurm": ("hydra_plugins.hydra_submitit_launcher",
+                              "pip install hydra-submitit-launcher")}
+
+
+def missing_launcher(argv: list[str]) -> str | None:
+    """The one-line message for a ``hydra/launcher=...`` whose plugin is not installed (Hydra
+    itself ends in a RecursionError there), else None."""
+    import importlib.util
+
+    for arg in argv:
+        key, _, value = arg.partition("=")
+        if key.lstrip("+~") == "hydra/launcher" and value in LAUNCHER_PLUGINS:
+            module, install = LAUNCHER_PLUGINS[value]
+            if importlib.util.find_spec(module.split(".")[0]) is None or \
+                    importlib.util.find_spec(module) is None:
+                return f"hydra/launcher={value} needs Hydra's {value} launcher plugin: {install}"
+    return None
+
+
 def _hydra_main(task, config_name: str = "config"):
     import hydra
 
     _register_resolvers()
+    problem = missing_launcher(sys.argv[1:])
+    if problem:
+        print(f"hmrl: {problem}", file=sys.stderr)
+        raise SystemExit(2)
 
     @hydra.main(version_base="1.3", config_path=conf_dir(), config_name=config_name)
     def _main(cfg) -> None:

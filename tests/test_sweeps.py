@@ -208,3 +208,15 @@ def test_evaluate_runs_claims_each_evaluation_for_one_process(tmp_path):
     lock = mod.claim(out)
     assert lock is not None
     lock.release()
+
+
+def test_a_launcher_without_its_plugin_is_one_line(monkeypatch):
+    """Hydra itself recurses to a RecursionError when a launcher's plugin is missing."""
+    import hmrl.cli as cli
+
+    monkeypatch.setitem(cli.LAUNCHER_PLUGINS, "ray",
+                        ("hydra_plugins.not_installed_launcher", "pip install it"))
+    assert cli.missing_launcher(["seed=0,1", "hydra/launcher=ray"]) == \
+        "hydra/launcher=ray needs Hydra's ray launcher plugin: pip install it"
+    assert cli.missing_launcher(["hydra/launcher=joblib"]) is None  # installed with hmrl
+    assert cli.missing_launcher(["hydra/launcher=slurm"]) is None
