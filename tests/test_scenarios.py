@@ -157,7 +157,11 @@ def test_fixed_start_inside_obstacle_and_cramped_map(tmp_path):
     path = tmp_path / "m.yaml"
     path.write_text("size: [4, 4]\nobstacles:\n  - {type: cylinder, center: [0, 0], radius: 0.5}"
                     "\nstart: [0.2, 0, 0]\n")
-    with pytest.raises(MapError, match="start"):
+    with pytest.raises(MapError, match=r"m\.yaml: the start \(0\.2, 0\.0, 0\.0\) lies inside "
+                                       r"an obstacle"):
+        make_scenario_source(ScenarioConfig(map_file=str(path)))
+    path.write_text(path.read_text().replace("[0.2, 0, 0]", "[0.7, 0, 0]"))
+    with pytest.raises(MapError, match=r"m\.yaml: the start .* is 0\.20 m from an obstacle"):
         make_scenario_source(ScenarioConfig(map_file=str(path)))
     path.write_text("size: [1, 1]\nobstacles: []\n")
     src = make_scenario_source(ScenarioConfig(map_file=str(path), max_tries=3))

@@ -353,6 +353,7 @@ class FixedMap:
     arena: Arena
     start: tuple[float, float, float] | None = None
     goal: tuple[float, float] | None = None
+    source: str | None = None  # the file it was loaded from (for messages)
 
 
 @dataclass
@@ -370,8 +371,11 @@ class FixedMapSource:
             if point is not None:
                 clear = float(fm.arena.clearance(point[:2]))
                 if clear < need:
-                    raise MapError(f"map '{fm.arena.name}': the {label} {tuple(point)} is "
-                                   f"{clear:.2f} m from an obstacle, needs >= {need} m")
+                    where = fm.source or f"map '{fm.arena.name}'"
+                    what = ("lies inside an obstacle" if clear < 0 else
+                            f"is {clear:.2f} m from an obstacle")
+                    raise MapError(f"{where}: the {label} {tuple(point)} {what}, needs >= "
+                                   f"{need} m of clearance")
 
     def sample(self, rng: np.random.Generator) -> Scenario:
         fm, cfg = self.fixed_map, self.config
@@ -459,7 +463,7 @@ def load_map(path: str | Path) -> FixedMap:
                 raise MapError(f"{path}: {label} ({value[0]}, {value[1]}) lies outside the "
                                f"map's bounds {tuple(fm.arena.bounds)}")
             fm = dataclasses.replace(fm, **{label: tuple(value)})
-    return fm
+    return dataclasses.replace(fm, source=str(path))
 
 
 _PRIMITIVE_KEYS = {"obstacles", "size", "bounds", "walls", "wall_thickness", "name", "start",
