@@ -147,6 +147,7 @@ def evaluate(
     ltp=None,
     first_scenario: int = 0,
     trace: bool = False,
+    on_episode: Callable[[dict], None] | None = None,
 ) -> EvaluationResult:
     """Run ``epochs x episodes_per_epoch`` evaluation episodes of ``policy``.
 
@@ -162,6 +163,7 @@ def evaluate(
     ``first_scenario`` shifts the scenario indices (``first_scenario + j``): a range disjoint
     from the reported one (which starts at 0) for tuning. ``trace``: keep every episode's
     per-step poses and targets (:data:`TRACE_KEYS`) in ``EvaluationResult.traces``.
+    ``on_episode`` is called with each episode's row as it finishes (in finishing order).
     """
     env_config = env_config or EnvConfig()
     total = epochs * episodes_per_epoch
@@ -250,6 +252,8 @@ def evaluate(
                         rows[j]["ltp_share"] = round(float(ltp_steps[i] / steps[i]), 4)
                         rows[j]["ltp_human_share"] = round(float(ltp_human[i] / steps[i]), 4)
                         rows[j]["ltp_presses"] = int(ltp_presses[i])
+                    if on_episode is not None:
+                        on_episode(rows[j])
                     if bar is not None:
                         bar.update(1)
                 ret[i] = path[i] = 0.0

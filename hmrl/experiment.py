@@ -75,10 +75,16 @@ def load_policy(cfg):
     return load_actor(cfg.eval.checkpoint)
 
 
+#: JSON lines of the episodes an evaluation has finished so far (removed once it completes)
+PARTIAL_EPISODES = "episodes.partial.jsonl"
+
+
 def evaluate_run(cfg, out_dir: str | Path, progress: bool | None = None) -> dict:
     """Evaluate ``cfg``'s policy by its ``eval`` protocol and write ``episodes.csv``,
     ``epochs.csv``, ``summary.json`` and ``eval_config.json`` into ``eval.out_dir`` (when
-    set) or ``out_dir``. Returns the summary with the policy's name."""
+    set) or ``out_dir``; while it runs, :data:`PARTIAL_EPISODES` holds the episodes finished
+    so far (one JSON line each), so a killed evaluation keeps them. Returns the summary with
+    the policy's name."""
     import torch
 
     from hmrl.config import to_dict
@@ -91,17 +97,25 @@ def evaluate_run(cfg, out_dir: str | Path, progress: bool | None = None) -> dict
     threads = torch.get_num_threads()
     with folder_lock(target):  # one evaluation per output folder
         torch.set_num_threads(cfg.eval.torch_threads)
+        # what produces these numbers (checkpoint, env noise seed, env/fusion/human/LTP)
+        (target / "eval_config.json").write_text(json.dumps(to_dict(cfg), indent=2) + "\n")
+        partial = target / PARTIAL_EPISODES  # finished episodes so far: a kill keeps them
         try:
-            result = evaluate(policy, cfg.env, cfg.eval.epochs, cfg.eval.episodes_per_epoch,
-                              cfg.eval.num_robots, seed=cfg.seed,
-                              progress=cfg.logger.progress_bar if progress is None else progress,
-                              fusion=cfg.fusion if with_human else None, human=cfg.human,
-                              ltp=cfg.ltp, first_scenario=cfg.eval.first_scenario,
-                              trace=cfg.eval.trace)
+            with open(partial, "w") as log:
+                def finished(row: dict) -> None:
+                    log.write(json.dumps(row) + "\n")
+                    log.flush()
+
+                result = evaluate(
+                    policy, cfg.env, cfg.eval.epochs, cfg.eval.episodes_per_epoch,
+                    cfg.eval.num_robots, seed=cfg.seed,
+                    progress=cfg.logger.progress_bar if progress is None else progress,
+                    fusion=cfg.fusion if with_human else None, human=cfg.human, ltp=cfg.ltp,
+                    first_scenario=cfg.eval.first_scenario, trace=cfg.eval.trace,
+                    on_episode=finished)
         finally:
             torch.set_num_threads(threads)
         result.write(target)
-        # what produced these numbers (checkpoint, env noise seed, env/fusion/human/LTP)
-        (target / "eval_config.json").write_text(json.dumps(to_dict(cfg), indent=2) + "\n")
+        partial.unlink()
     name = cfg.eval.scripted or cfg.eval.checkpoint or "operator alone"
     return {"policy": name, **result.summary}

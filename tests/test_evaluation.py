@@ -105,3 +105,34 @@ def test_evaluation_runs_with_the_configured_torch_threads(tmp_path, monkeypatch
         assert seen == [1] and torch.get_num_threads() == 2
     finally:
         torch.set_num_threads(before)
+
+
+def test_finished_episodes_are_kept_while_an_evaluation_runs(tmp_path, monkeypatch):
+    """A killed hmrl-eval keeps the episodes it finished (episodes.partial.jsonl)."""
+    import json
+
+    import hmrl.evaluation
+    from hmrl.experiment import PARTIAL_EPISODES, compose, evaluate_run
+
+    real = hmrl.evaluation.evaluate
+    seen = []
+
+    def interrupted(*args, on_episode=None, **kwargs):
+        def spy(row):
+            on_episode(row)
+            seen.append(row)
+            if len(seen) == 3:
+                raise KeyboardInterrupt  # Ctrl-C after the third episode
+        return real(*args, on_episode=spy, **kwargs)
+
+    monkeypatch.setattr(hmrl.evaluation, "evaluate", interrupted)
+    cfg = compose(["eval.scripted=gap_follower", "eval.epochs=1", "eval.episodes_per_epoch=6",
+                   "eval.num_robots=2", "env.termination.max_steps=30"], config_name="eval")
+    with pytest.raises(KeyboardInterrupt):
+        evaluate_run(cfg, tmp_path)
+    kept = [json.loads(x) for x in (tmp_path / PARTIAL_EPISODES).read_text().splitlines()]
+    assert kept == seen and len(kept) == 3
+    assert (tmp_path / "eval_config.json").exists() and not (tmp_path / "summary.json").exists()
+    monkeypatch.setattr(hmrl.evaluation, "evaluate", real)
+    evaluate_run(cfg, tmp_path)  # a complete rerun: the final files, no partial one
+    assert (tmp_path / "summary.json").exists() and not (tmp_path / PARTIAL_EPISODES).exists()
