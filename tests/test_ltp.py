@@ -482,3 +482,32 @@ def test_while_the_goal_drives_the_policy_sees_exactly_the_plain_observation():
         action = torch.tensor([[0.8, -0.1]])
         a["action"], b["action"] = action, action.clone()
         a, b = plain.step(a)["next"], env.step(b)["next"]
+
+
+def test_the_sensor_map_chooser_uses_only_what_the_lidar_revealed():
+    """human.simulated.map=sensor: the LTP chooser ranks by cost-to-go on the revealed map,
+    so a wall it has not seen (behind the robot) does not count; the true map's does."""
+    from hmrl.human import HMCDMFusion, HumanInput, MachineWeight, SimulatedOperator
+    from hmrl.human.operators import SimulatedOperatorConfig
+
+    arena = make_arena(boxes=[(1.0, 0.0, 0.1, 1.5, 0.0), (0.0, 1.5, 1.0, 0.1, 0.0),
+                              (0.0, -1.5, 1.0, 0.1, 0.0)], half=6.0)
+    operator = SimulatedOperator(SimulatedOperatorConfig(
+        map="sensor", bout_probability=0.0, alert_response=0.0, ltp_guidance=True,
+        ltp_decision_every=1, ltp_error_rate=0.0))
+    weight = MachineWeight()
+    base = fixed_env(arena, (-0.3, 0.0, math.pi), (4.0, 0.0))  # looking out of the trap
+    env = TransformedEnv(base, Compose(LTPGoal(LTPConfig(enabled=True)), nav_observation(),
+                                       LocalOptimumDetector(), HMCDMFusion(weight),
+                                       HumanInput(operator, weight)))
+    td = env.reset()
+    td["action"] = torch.tensor([[-1.0, 0.0]])
+    out = env.step(td)["next"]
+    seen, origin, shape = operator._seen_field(0)
+    true, _, _ = operator._true_field(0)
+    wall = operator._cell((1.0, 0.0), origin, shape)  # the closed end, behind the robot
+    assert np.isfinite(seen[wall]) and not np.isfinite(true[wall])
+    shown = td["ltp", "candidates"][0][td["ltp", "shown"][0]].double().numpy()
+    cost = [seen[operator._cell(p, origin, shape)] for p in shown]
+    np.testing.assert_allclose(out["ltp", "selected"][0].double().numpy(),
+                               shown[int(np.argmin(cost))], atol=1e-5)

@@ -123,8 +123,10 @@ class SimulatedOperatorConfig:
     ``comfort_distance`` (m) costs up to ``1 + clearance_cost`` per metre (people do not
     brush walls; shortest paths do). ``ltp_guidance``: every ``ltp_decision_every`` steps the
     operator looks at the numbered LTP list and presses the number of the candidate with the
-    lowest true cost-to-go to the goal (privileged: the real map) when it is not the one being
-    driven to; with ``ltp_error_rate`` it presses a random shown number instead.
+    lowest cost-to-go to the goal on its ``map`` (``true``: privileged, the real map;
+    ``sensor``: only what the lidar has revealed this episode, unseen space free, as a person
+    at the console sees it) when it is not the one being driven to; with ``ltp_error_rate``
+    it presses a random shown number instead.
     """
 
     map: str = "true"
@@ -427,12 +429,19 @@ class SimulatedOperator:
             if self.rng.random() < cfg.ltp_error_rate:
                 choice[i] = int(self.rng.choice(ok))
                 continue
-            field, origin, shape = self._true_field(int(i))
+            field, origin, shape = (self._true_field(int(i)) if cfg.map == "true"
+                                    else self._seen_field(int(i)))
             cost = np.array([field[self._cell(candidates[i, k], origin, shape)] for k in ok])
             best = int(ok[int(np.argmin(cost))])
             if not engaged[i] or not np.allclose(candidates[i, best], selected[i]):
                 choice[i] = best
         return torch.from_numpy(choice)
+
+    def _seen_field(self, i: int):
+        """Cost-to-go to the goal on the map the lidar has revealed so far (sensor map)."""
+        free, origin = self._grid_of(i, fresh=False)
+        goal = self._cell(np.asarray(self.env.scenarios[i].goal), origin, free.shape)
+        return cost_to_go(free, goal, self.config.resolution), origin, free.shape
 
     def _true_field(self, i: int):
         """Cost-to-go to the goal on the true map (once per episode)."""
