@@ -149,3 +149,19 @@ def test_resume_refuses_changed_settings_in_one_line(tmp_path):
                           "train.torch_threads=1"]), run_dir)["frames"] >= 300
     assert config_changes({"a": {"b": 1}, "resume": False}, {"a": {"b": 2}, "resume": True}) \
         == ["a.b (1 -> 2)"]
+
+
+def test_leftovers_of_a_killed_write_are_removed_when_the_run_resumes(tmp_path):
+    small = [x if not x.startswith("train.total_frames=") else "train.total_frames=200"
+             for x in RUN]
+    run_dir = tmp_path / "run"
+    train(compose(small), run_dir)
+    leftovers = [run_dir / "checkpoints" / "last.pt.tmp", run_dir / "actor.pt.tmp"]
+    for path in leftovers:
+        path.write_bytes(b"half a checkpoint")
+    (run_dir / "buffer_dump_300.partial").mkdir()
+    longer = [x if not x.startswith("train.total_frames=") else "train.total_frames=300"
+              for x in RUN]
+    train(compose([*longer, "resume=true"]), run_dir)
+    assert not any(p.exists() for p in leftovers)
+    assert not list(run_dir.glob("*.partial"))

@@ -342,6 +342,11 @@ def _check_resumable(cfg: RunConfig, ckpt_path: Path) -> None:
 def _train(cfg: RunConfig, run_dir: Path, ckpt_path: Path) -> dict:
     if cfg.resume:
         _check_resumable(cfg, ckpt_path)
+    # leftovers of a process killed mid-write (this one holds the folder's lock now)
+    for stale in [*run_dir.glob("*.tmp"), *run_dir.glob("checkpoints/*.tmp")]:
+        stale.unlink(missing_ok=True)
+    for stale in run_dir.glob("buffer_dump_*.partial"):
+        shutil.rmtree(stale, ignore_errors=True)
     torch.set_num_threads(cfg.train.torch_threads)
     torch.manual_seed(cfg.seed)
     np.random.seed(cfg.seed)  # noqa: NPY002 (libraries drawing from the global RNG)
