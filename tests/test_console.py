@@ -167,3 +167,15 @@ def test_teleop_errors_are_one_line_and_a_window_needs_a_display(monkeypatch, ca
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
     with pytest.raises(SystemExit, match="no display"):
         main(["--steps", "1"])
+
+
+def test_without_the_alert_the_banner_strip_holds_the_legend(state):
+    view = ConsoleView((-5, -5, 5, 5))
+    state.alert = False
+    strip = pixels(view.draw(state))[: view.banner_height]
+    for key in ("robot", "goal", "candidate", "selected", "human", "revealed", "trail"):
+        assert (np.abs(strip - np.array(COLOURS[key])).sum(-1) <= 10).sum() > 10, key
+    assert (np.abs(strip - np.array(COLOURS["text"])).sum(-1) <= 60).sum() > 100  # labels
+    state.alert = True  # the alert replaces it
+    alert = pixels(view.draw(state))[: view.banner_height]
+    assert (np.abs(alert - np.array(COLOURS["candidate"])).sum(-1) <= 10).sum() == 0

@@ -127,7 +127,9 @@ class ConsoleView:
         tip = self.to_screen((state.pose[0] + 0.4 * math.cos(state.pose[2]),
                               state.pose[1] + 0.4 * math.sin(state.pose[2])))
         pg.draw.line(surface, COLOURS["heading"], rc, tip, 3)
-        # banner: the stagnation alert
+        # banner: the stagnation alert, else the legend
+        if not state.alert:
+            self._legend(surface)
         if state.alert:
             pg.draw.rect(surface, COLOURS["banner"], (0, 0, self.size[0], self.banner_height))
             text = self.big_font.render("ALERT: the robot is stuck - take over", True,
@@ -142,6 +144,31 @@ class ConsoleView:
         text = self.font.render(line, True, COLOURS["text"])
         surface.blit(text, (self.margin, self.size[1] - self.status_height + 4))
         return surface
+
+    #: the legend in the banner strip: (colour key, marker, label)
+    LEGEND = (("robot", "disc", "robot"), ("goal", "disc", "goal"),
+              ("candidate", "disc", "LTPs 0-9"), ("selected", "ring", "target"),
+              ("human", "ring", "human's pick"), ("revealed", "square", "walls seen"),
+              ("trail", "line", "path"))
+
+    def _legend(self, surface) -> None:
+        pg = self.pygame
+        x, y = self.margin, self.banner_height // 2
+        for colour, marker, label in self.LEGEND:
+            text = self.font.render(label, True, COLOURS["text"])
+            if x + 18 + text.get_width() > self.size[0] - self.margin:
+                break  # a narrow map: the items that fit, none cut off
+            c = COLOURS[colour]
+            if marker == "disc":
+                pg.draw.circle(surface, c, (x + 7, y), 7)
+            elif marker == "ring":
+                pg.draw.circle(surface, c, (x + 7, y), 8, 3)
+            elif marker == "square":
+                pg.draw.rect(surface, c, (x + 3, y - 4, 8, 8))
+            else:
+                pg.draw.line(surface, c, (x, y), (x + 14, y), 3)
+            surface.blit(text, (x + 18, y - text.get_height() // 2))
+            x += 18 + text.get_width() + 10
 
     def save_png(self, surface, path: str | Path) -> Path:
         path = Path(path)
