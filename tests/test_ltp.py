@@ -222,21 +222,27 @@ def test_removal_rules_visited_blocked_and_unreachable():
     assert (torch.linalg.vector_norm(stored - selected, dim=-1) > 1e-6).all()
 
 
-def test_simulated_operator_presses_the_lowest_cost_to_go_candidate():
+def _guided_u_trap(operator_map: str):
+    """A U-trap open to the left, the goal behind its closed end, the robot inside looking
+    out; LTPs with a simulated person choosing them on ``operator_map`` every step."""
     from hmrl.human import HMCDMFusion, HumanInput, MachineWeight, SimulatedOperator
     from hmrl.human.operators import SimulatedOperatorConfig
 
-    # a U-trap open to the left; the goal lies behind its closed end
     arena = make_arena(boxes=[(1.0, 0.0, 0.1, 1.5, 0.0), (0.0, 1.5, 1.0, 0.1, 0.0),
                               (0.0, -1.5, 1.0, 0.1, 0.0)], half=6.0)
     operator = SimulatedOperator(SimulatedOperatorConfig(
-        map="true", bout_probability=0.0, alert_response=0.0, ltp_guidance=True,
+        map=operator_map, bout_probability=0.0, alert_response=0.0, ltp_guidance=True,
         ltp_decision_every=1, ltp_error_rate=0.0))
     weight = MachineWeight()
-    base = fixed_env(arena, (-0.3, 0.0, math.pi), (4.0, 0.0))  # looking out of the trap
-    transform = LTPGoal(LTPConfig(enabled=True))
-    env = TransformedEnv(base, Compose(transform, nav_observation(), LocalOptimumDetector(),
-                                       HMCDMFusion(weight), HumanInput(operator, weight)))
+    base = fixed_env(arena, (-0.3, 0.0, math.pi), (4.0, 0.0))
+    env = TransformedEnv(base, Compose(LTPGoal(LTPConfig(enabled=True)), nav_observation(),
+                                       LocalOptimumDetector(), HMCDMFusion(weight),
+                                       HumanInput(operator, weight)))
+    return env, operator
+
+
+def test_simulated_operator_presses_the_lowest_cost_to_go_candidate():
+    env, operator = _guided_u_trap("true")
     td = env.reset()
     td["action"] = torch.tensor([[-1.0, 0.0]])
     out = env.step(td)["next"]
@@ -487,19 +493,7 @@ def test_while_the_goal_drives_the_policy_sees_exactly_the_plain_observation():
 def test_the_sensor_map_chooser_uses_only_what_the_lidar_revealed():
     """human.simulated.map=sensor: the LTP chooser ranks by cost-to-go on the revealed map,
     so a wall it has not seen (behind the robot) does not count; the true map's does."""
-    from hmrl.human import HMCDMFusion, HumanInput, MachineWeight, SimulatedOperator
-    from hmrl.human.operators import SimulatedOperatorConfig
-
-    arena = make_arena(boxes=[(1.0, 0.0, 0.1, 1.5, 0.0), (0.0, 1.5, 1.0, 0.1, 0.0),
-                              (0.0, -1.5, 1.0, 0.1, 0.0)], half=6.0)
-    operator = SimulatedOperator(SimulatedOperatorConfig(
-        map="sensor", bout_probability=0.0, alert_response=0.0, ltp_guidance=True,
-        ltp_decision_every=1, ltp_error_rate=0.0))
-    weight = MachineWeight()
-    base = fixed_env(arena, (-0.3, 0.0, math.pi), (4.0, 0.0))  # looking out of the trap
-    env = TransformedEnv(base, Compose(LTPGoal(LTPConfig(enabled=True)), nav_observation(),
-                                       LocalOptimumDetector(), HMCDMFusion(weight),
-                                       HumanInput(operator, weight)))
+    env, operator = _guided_u_trap("sensor")
     td = env.reset()
     td["action"] = torch.tensor([[-1.0, 0.0]])
     out = env.step(td)["next"]
