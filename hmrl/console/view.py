@@ -130,7 +130,7 @@ class ConsoleView:
         # banner: the stagnation alert, else the legend
         if not state.alert:
             self._legend(surface)
-        if state.alert:
+        else:
             pg.draw.rect(surface, COLOURS["banner"], (0, 0, self.size[0], self.banner_height))
             text = self.big_font.render("ALERT: the robot is stuck - take over", True,
                                         (255, 255, 255))

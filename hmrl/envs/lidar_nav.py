@@ -242,7 +242,7 @@ class LidarNavEnv(EnvBase):
         return self._output(np.zeros(self.num_robots, dtype=bool))
 
     def _open(self) -> None:
-        if getattr(self, "_closed", False):
+        if self._closed:
             raise RuntimeError("LidarNavEnv is closed: make a new env to go on")
 
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:

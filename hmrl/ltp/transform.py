@@ -50,6 +50,9 @@ __all__ = ["LTPGoal", "add_ltp"]
 
 _OUT = ("candidates", "scores", "shown", "selected", "engaged", "armed", "count", "human",
         "override", "pressed", "global_goal_polar")
+#: per-robot decision state besides the two memories (attributes ``_<name>``)
+_DECISION_STATE = ("selected", "steps_on", "human", "shown", "shown_ok", "best", "since",
+                   "armed")
 
 
 class LTPGoal(Transform):
@@ -215,11 +218,11 @@ class LTPGoal(Transform):
         """Updates the progress record with this step's goal distance ``to_goal`` [N] (m);
         True where LTPs may drive this step (every robot with ``engage=always``)."""
         cfg = self.config
+        if cfg.engage == "always":  # no bookkeeping on the hot path when it decides nothing
+            return torch.ones_like(self._armed)
         improved = to_goal < self._best - cfg.stall_progress
         self._best = torch.where(improved, to_goal, self._best)
         self._since = torch.where(improved, 0, self._since + 1)
-        if cfg.engage == "always":
-            return torch.ones_like(improved)
         stalled = self._since >= cfg.stall_steps
         return stalled if cfg.stall_release else self._armed | stalled
 
@@ -268,8 +271,7 @@ class LTPGoal(Transform):
         m = self.memory
         m.xy[rows], m.valid[rows], m.near_obstacle[rows] = sub["xy"], sub["valid"], sub["near"]
         self.spent.xy[rows], self.spent.valid[rows] = sub["spent_xy"], sub["spent_valid"]
-        for name in ("selected", "steps_on", "human", "shown", "shown_ok", "best", "since",
-                     "armed"):
+        for name in _DECISION_STATE:
             getattr(self, "_" + name)[rows] = sub[name]
 
     def _step(self, tensordict: TensorDictBase, next_tensordict: TensorDictBase
@@ -284,11 +286,7 @@ class LTPGoal(Transform):
         m = self.memory
         return {"xy": m.xy.clone(), "valid": m.valid.clone(), "near": m.near_obstacle.clone(),
                 "spent_xy": self.spent.xy.clone(), "spent_valid": self.spent.valid.clone(),
-                "selected": self._selected.clone(),
-                "steps_on": self._steps_on.clone(), "human": self._human.clone(),
-                "shown": self._shown.clone(), "shown_ok": self._shown_ok.clone(),
-                "best": self._best.clone(), "since": self._since.clone(),
-                "armed": self._armed.clone()}
+                **{name: getattr(self, "_" + name).clone() for name in _DECISION_STATE}}
 
     def _merge_state(self, saved: dict, keep: torch.Tensor) -> None:
         m = self.memory
@@ -297,8 +295,7 @@ class LTPGoal(Transform):
                                                             saved["near"][keep])
         self.spent.xy[keep], self.spent.valid[keep] = (saved["spent_xy"][keep],
                                                       saved["spent_valid"][keep])
-        for name in ("selected", "steps_on", "human", "shown", "shown_ok", "best", "since",
-                     "armed"):
+        for name in _DECISION_STATE:
             if name in saved:  # states saved before engagement existed lack the last three
                 getattr(self, "_" + name)[keep] = saved[name][keep]
 
