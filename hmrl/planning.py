@@ -11,7 +11,8 @@ import math
 
 import numpy as np
 
-__all__ = ["clearance_grid", "cost_to_go", "shortest_path_length", "world_to_cell"]
+__all__ = ["clearance_grid", "cost_to_go", "dilate", "obstacle_distance", "shortest_path_length",
+           "world_to_cell"]
 
 
 def cost_to_go(free: np.ndarray, goal_cell: tuple[int, int], resolution: float,
@@ -92,3 +93,28 @@ def shortest_path_length(arena, start, goal, clearance: float, resolution: float
         return math.inf
     dist = cost_to_go(free, g, resolution)
     return float(dist[s]) if math.isfinite(dist[s]) else math.inf
+
+
+def obstacle_distance(occupied: np.ndarray, resolution: float, up_to: float) -> np.ndarray:
+    """Approximate distance (m, Chebyshev rings) from every cell to the nearest occupied
+    one, saturated at ``up_to``."""
+    out = np.full(occupied.shape, float(up_to))
+    out[occupied] = 0.0
+    for k in range(1, int(math.ceil(up_to / resolution)) + 1):
+        ring = dilate(occupied, k) & (out == up_to)
+        out[ring] = min(k * resolution, up_to)
+    return out
+
+
+def dilate(mask: np.ndarray, k: int) -> np.ndarray:
+    """True where any cell of the ``(2k + 1)^2`` square around it is True (prefix sums).
+
+    A square (not a disc) on purpose: it inflates corners more, which keeps the pure-pursuit
+    chord clear of them."""
+    if k <= 0:
+        return mask.copy()
+    h, w = mask.shape
+    s = 2 * k + 1
+    c = np.pad(np.pad(mask.astype(np.int32), k).cumsum(0).cumsum(1), ((1, 0), (1, 0)))
+    total = c[s:s + h, s:s + w] - c[:h, s:s + w] - c[s:s + h, :w] + c[:h, :w]
+    return total > 0

@@ -165,7 +165,7 @@ def test_full_compensation_makes_the_blend_the_operator_target():
 
 
 def test_dilate_is_a_square_max_filter():
-    from hmrl.human.operators import dilate
+    from hmrl.planning import dilate
 
     mask = np.zeros((6, 7), dtype=bool)
     mask[2, 3] = True
@@ -186,7 +186,7 @@ def test_cost_to_go_with_cell_costs_by_hand():
 
 
 def test_obstacle_distance_rings():
-    from hmrl.human.operators import obstacle_distance
+    from hmrl.planning import obstacle_distance
 
     occupied = np.zeros((1, 6), dtype=bool)
     occupied[0, 0] = True

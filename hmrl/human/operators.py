@@ -17,7 +17,7 @@ import torch
 from tensordict import TensorDictBase
 
 from hmrl.geometry import wrap_angle
-from hmrl.planning import cost_to_go
+from hmrl.planning import cost_to_go, obstacle_distance
 
 __all__ = [
     "NullOperator",
@@ -79,31 +79,6 @@ def _nearest_finite(field: np.ndarray, r: int, c: int, k: int) -> tuple[int, int
         return r, c
     j = int(np.argmin(gap))
     return int(rows.flat[j]), int(cols.flat[j])
-
-
-def obstacle_distance(occupied: np.ndarray, resolution: float, up_to: float) -> np.ndarray:
-    """Approximate distance (m, Chebyshev rings) from every cell to the nearest occupied
-    one, saturated at ``up_to``."""
-    out = np.full(occupied.shape, float(up_to))
-    out[occupied] = 0.0
-    for k in range(1, int(math.ceil(up_to / resolution)) + 1):
-        ring = dilate(occupied, k) & (out == up_to)
-        out[ring] = min(k * resolution, up_to)
-    return out
-
-
-def dilate(mask: np.ndarray, k: int) -> np.ndarray:
-    """True where any cell of the ``(2k + 1)^2`` square around it is True (prefix sums).
-
-    A square (not a disc) on purpose: it inflates corners more, which keeps the pure-pursuit
-    chord clear of them."""
-    if k <= 0:
-        return mask.copy()
-    h, w = mask.shape
-    s = 2 * k + 1
-    c = np.pad(np.pad(mask.astype(np.int32), k).cumsum(0).cumsum(1), ((1, 0), (1, 0)))
-    total = c[s:s + h, s:s + w] - c[:h, s:s + w] - c[s:s + h, :w] + c[:h, :w]
-    return total > 0
 
 
 @dataclass(frozen=True)

@@ -39,6 +39,13 @@ class LTPConfig:
     ``stall_steps`` consecutive steps; with ``stall_release`` until the robot next gets that
     much nearer than ever, else for the rest of the episode). The memory is built and shown
     either way; a human choice drives in both.
+
+    d_g (Eq. 8): ``goal_distance`` = ``euclidean`` (the paper: straight line to the goal) or
+    ``revealed`` (the shortest path on the map the lidar has revealed in this episode,
+    :mod:`hmrl.ltp.revealed`): a square grid of side ``map_size`` m and cells of
+    ``map_resolution`` m, centred at reset on the midpoint of robot and goal, returns grown by
+    ``map_inflation`` m, unseen space free; recomputed every ``map_replan_every`` steps while
+    LTPs may drive (straight line before the first time and for goals off the grid).
     """
 
     enabled: bool = False
@@ -71,17 +78,22 @@ class LTPConfig:
     stall_steps: int = 50
     stall_progress: float = 0.2
     stall_release: bool = True
+    goal_distance: str = "euclidean"
+    map_size: float = 24.0
+    map_resolution: float = 0.2
+    map_inflation: float = 0.2
+    map_replan_every: int = 5
 
     def __post_init__(self) -> None:
         positive = ("close_angle", "close_radius", "far_angle", "far_radius", "gap_threshold",
                     "sector_stride", "depth", "capacity", "dedup_radius", "reach_radius",
                     "step_budget", "obstacle_radius", "top_k", "opening_offset", "stall_steps",
-                    "stall_progress")
+                    "stall_progress", "map_size", "map_resolution", "map_replan_every")
         for name in positive:
             if not getattr(self, name) > 0:
                 raise ValueError(f"ltp.{name} must be > 0, got {getattr(self, name)}")
         for name in ("obstacle_clearance", "direct_distance", "corridor", "w1", "w2",
-                     "near_distance", "switch_margin"):
+                     "near_distance", "switch_margin", "map_inflation"):
             if getattr(self, name) < 0:
                 raise ValueError(f"ltp.{name} must be >= 0, got {getattr(self, name)}")
         if self.gap_target not in ("edge_midpoint", "opening"):
@@ -89,6 +101,13 @@ class LTPConfig:
                              f"{self.gap_target!r}")
         if self.engage not in ("always", "stalled"):
             raise ValueError(f"ltp.engage must be always or stalled, got {self.engage!r}")
+        if self.goal_distance not in ("euclidean", "revealed"):
+            raise ValueError(f"ltp.goal_distance must be euclidean or revealed, got "
+                             f"{self.goal_distance!r}")
+        if self.map_size / self.map_resolution > 1000:
+            raise ValueError(f"ltp.map_size / ltp.map_resolution = "
+                             f"{self.map_size / self.map_resolution:.0f} cells per side is "
+                             f"too many (at most 1000)")
         if self.top_k > self.capacity:
             raise ValueError(f"ltp.top_k ({self.top_k}) exceeds ltp.capacity ({self.capacity})")
         if self.close_angle > math.pi or self.far_angle > math.pi:

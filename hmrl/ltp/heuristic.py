@@ -25,13 +25,17 @@ __all__ = ["goal_in_sight", "ltp_scores", "rank_candidates"]
 
 def ltp_scores(xy: torch.Tensor, pose: torch.Tensor, goal_xy: torch.Tensor,
                near_obstacle: torch.Tensor, w1: float = 1.3, w2: float = 0.7,
-               obstacle_penalty: float = 1.0) -> torch.Tensor:
+               obstacle_penalty: float = 1.0, goal_distance: torch.Tensor | None = None
+               ) -> torch.Tensor:
     """H ``[N, C]`` for candidates ``xy`` ``[N, C, 2]`` from ``pose`` ``[N, 3]`` towards
-    ``goal_xy`` ``[N, 2]`` (world frame); ``near_obstacle`` ``[N, C]`` bool."""
+    ``goal_xy`` ``[N, 2]`` (world frame); ``near_obstacle`` ``[N, C]`` bool. ``goal_distance``
+    ``[N, C]`` (m): d_g measured otherwise (e.g. along the revealed map,
+    :func:`~hmrl.ltp.revealed.path_goal_distance`); default the straight line."""
     delta = xy - pose[:, None, :2]
     d_c = torch.linalg.vector_norm(delta, dim=-1)
     beta2 = wrap_angle(torch.atan2(delta[..., 1], delta[..., 0]) - pose[:, None, 2])
-    d_g = torch.linalg.vector_norm(goal_xy[:, None, :] - xy, dim=-1)
+    d_g = (torch.linalg.vector_norm(goal_xy[:, None, :] - xy, dim=-1) if goal_distance is None
+           else goal_distance)
     return w1 * (d_c + beta2.abs()) + w2 * d_g + obstacle_penalty * near_obstacle.to(xy.dtype)
 
 

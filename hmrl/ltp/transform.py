@@ -45,6 +45,7 @@ from hmrl.ltp.candidates import (
 from hmrl.ltp.config import LTPConfig
 from hmrl.ltp.heuristic import goal_in_sight, ltp_scores, rank_candidates
 from hmrl.ltp.memory import LTPMemory, insert_points, nearest_distance, within
+from hmrl.ltp.revealed import grid_cells, mark_returns, path_field, path_goal_distance
 
 __all__ = ["LTPGoal", "add_ltp"]
 
@@ -52,7 +53,7 @@ _OUT = ("candidates", "scores", "shown", "selected", "engaged", "armed", "count"
         "override", "pressed", "global_goal_polar")
 #: per-robot decision state besides the two memories (attributes ``_<name>``)
 _DECISION_STATE = ("selected", "steps_on", "human", "shown", "shown_ok", "best", "since",
-                   "armed")
+                   "armed", "seen", "origin", "field", "has_field", "field_age")
 
 
 class LTPGoal(Transform):
@@ -116,6 +117,20 @@ class LTPGoal(Transform):
         self._best = torch.full((n,), torch.inf)
         self._since = torch.zeros(n, dtype=torch.int64)
         self._armed = torch.zeros(n, dtype=torch.bool)
+        # the revealed map (goal_distance=revealed; empty grids otherwise): returns seen, the
+        # grid's world corner (NaN until the first update), the path field to the goal
+        side = self._map_side()
+        self._seen = torch.zeros(n, side, side, dtype=torch.bool)
+        self._origin = torch.full((n, 2), torch.nan)
+        self._field = torch.full((n, side, side), torch.inf)
+        self._has_field = torch.zeros(n, dtype=torch.bool)
+        self._field_age = torch.zeros(n, dtype=torch.int64)
+
+    def _map_side(self) -> int:
+        cfg = self.config
+        if cfg.goal_distance != "revealed":
+            return 0
+        return int(round(cfg.map_size / cfg.map_resolution))
 
     # ---------------------------------------------------------------- the update
     def _update(self, td: TensorDictBase, choice: torch.Tensor | None) -> dict:
@@ -176,8 +191,12 @@ class LTPGoal(Transform):
         alive = self._human >= 0
         alive[alive.clone()] = mem.valid[rows[alive], self._human[alive]]
         # 4. scores, the top k, and the decision
+        to_goal = torch.linalg.vector_norm(goal - pose[:, :2], dim=-1)
+        self._armed = self._stalled(to_goal)
+        d_g = self._map_goal_distance(pose, goal, hits, hit_ok) \
+            if cfg.goal_distance == "revealed" else None
         scores = ltp_scores(mem.xy, pose, goal, mem.near_obstacle, cfg.w1, cfg.w2,
-                            cfg.obstacle_penalty)
+                            cfg.obstacle_penalty, d_g)
         index, ok = rank_candidates(scores, mem.valid, cfg.top_k)
         best = torch.where(ok[:, 0], index[:, 0], -1)
         if cfg.switch_margin > 0:  # hysteresis: keep the current LTP unless clearly beaten
@@ -185,8 +204,6 @@ class LTPGoal(Transform):
             kept = (self._selected >= 0) & mem.valid[rows, current] & (
                 scores[rows, current] <= scores[rows, best.clamp(min=0)] + cfg.switch_margin)
             best = torch.where(kept, self._selected, best)
-        to_goal = torch.linalg.vector_norm(goal - pose[:, :2], dim=-1)
-        self._armed = self._stalled(to_goal)
         direct = goal_in_sight(ranges, beams, pose, goal, cfg.direct_distance, cfg.corridor)
         direct |= to_goal <= cfg.near_distance
         if cfg.goal_over_human:
@@ -213,6 +230,30 @@ class LTPGoal(Transform):
             "pressed": pressed[:, None],
             "goal_polar": goal_polar(pose, target),
         }
+
+    def _map_goal_distance(self, pose: torch.Tensor, goal: torch.Tensor, hits: torch.Tensor,
+                           hit_ok: torch.Tensor) -> torch.Tensor:
+        """Adds this scan's returns to the revealed map, recomputes the path field of robots
+        whose LTPs may drive (every ``map_replan_every`` steps) and returns d_g [N, C] of the
+        stored points along it."""
+        cfg = self.config
+        new = torch.isnan(self._origin).any(-1)
+        self._origin[new] = 0.5 * (pose[new, :2] + goal[new]) - 0.5 * cfg.map_size
+        mark_returns(self._seen, self._origin, cfg.map_resolution, hits, hit_ok)
+        side = self._seen.shape[-1]
+        goal_rows, goal_cols, goal_inside = grid_cells(goal[:, None], self._origin,
+                                                       cfg.map_resolution, side)
+        due = self._armed & goal_inside[:, 0] & (
+            ~self._has_field | (self._field_age >= cfg.map_replan_every))
+        for i in due.nonzero().flatten().tolist():
+            field = path_field(self._seen[i].numpy(), (int(goal_rows[i, 0]),
+                                                       int(goal_cols[i, 0])),
+                               cfg.map_resolution, cfg.map_inflation)
+            self._field[i] = torch.from_numpy(field)
+        self._has_field |= due
+        self._field_age = torch.where(due, 0, self._field_age + 1)
+        return path_goal_distance(self._field, self._origin, cfg.map_resolution, self.memory.xy,
+                                  goal, self._has_field, cfg.map_size)
 
     def _stalled(self, to_goal: torch.Tensor) -> torch.Tensor:
         """Updates the progress record with this step's goal distance ``to_goal`` [N] (m);
