@@ -505,3 +505,101 @@ def test_the_sensor_map_chooser_uses_only_what_the_lidar_revealed():
     cost = [seen[operator._cell(p, origin, shape)] for p in shown]
     np.testing.assert_allclose(out["ltp", "selected"][0].double().numpy(),
                                shown[int(np.argmin(cost))], atol=1e-5)
+
+
+def test_revealed_map_marks_returns_and_drops_those_off_the_grid():
+    from hmrl.ltp.revealed import mark_returns
+
+    seen = torch.zeros(2, 4, 4, dtype=torch.bool)
+    origin = torch.tensor([[0.0, 0.0], [-2.0, -2.0]])
+    returns = torch.tensor([[[0.5, 1.5], [3.9, 0.1], [4.1, 0.0]],
+                            [[-1.9, -1.9], [0.0, 0.0], [5.0, 5.0]]])
+    ok = torch.tensor([[True, True, True], [True, False, True]])
+    mark_returns(seen, origin, 1.0, returns, ok)
+    expected = torch.zeros_like(seen)
+    expected[0, 1, 0] = expected[0, 0, 3] = True  # (x 0.5, y 1.5) is row 1, column 0
+    expected[1, 0, 0] = True  # the max-range reading and the one off the grid are dropped
+    assert torch.equal(seen, expected)
+
+
+def test_path_field_goes_round_a_seen_wall_and_inflation_closes_a_narrow_passage():
+    from hmrl.ltp.revealed import path_field
+
+    seen = np.zeros((5, 5), dtype=bool)
+    seen[0:4, 2] = True  # a wall from the top down to row 3; row 4 stays open
+    field = path_field(seen, (0, 4), 1.0, inflation=0.0)
+    # (0, 0) -> down the left side, through (4, 2), up the right side: 4 straight + 4 diagonal
+    assert field[0, 0] == pytest.approx(4 + 4 * math.sqrt(2))
+    assert field[0, 3] == pytest.approx(1.0)
+    assert math.isinf(field[1, 2])
+    # grown by one cell, the wall closes the one-cell gap at row 4: no path from the left
+    closed = path_field(seen, (0, 4), 1.0, inflation=1.0)
+    assert math.isinf(closed[0, 0])
+    assert closed[0, 4] == 0.0 and math.isfinite(closed[1, 4])  # the goal's corner stays free
+
+
+def test_path_goal_distance_falls_back_to_the_straight_line():
+    from hmrl.ltp.revealed import path_goal_distance
+
+    field = torch.full((2, 3, 3), torch.inf)
+    field[0, 0, 0], field[0, 1, 1] = 7.0, 2.0
+    origin = torch.zeros(2, 2)
+    goal = torch.tensor([[2.5, 2.5], [0.0, 0.0]])
+    xy = torch.tensor([[[0.5, 0.5], [1.5, 1.5], [2.5, 0.5], [9.0, 9.0]]] * 2)
+    d = path_goal_distance(field, origin, 1.0, xy, goal, torch.tensor([True, False]), 100.0)
+    straight = torch.linalg.vector_norm(goal[:, None] - xy, dim=-1)
+    torch.testing.assert_close(d[0, :2], torch.tensor([7.0, 2.0]))
+    assert d[0, 2] == pytest.approx(float(straight[0, 2]) + 100.0)  # the map shows no path
+    assert d[0, 3] == pytest.approx(float(straight[0, 3]))  # off the grid
+    torch.testing.assert_close(d[1], straight[1])  # no field yet: the straight line
+
+
+@pytest.mark.parametrize("goal_distance", ["euclidean", "revealed"])
+def test_revealed_map_ranks_a_point_behind_a_seen_wall_after_one_outside(goal_distance):
+    """In a U open to the left with the goal behind its closed end, the point inside the U is
+    nearer the goal in a straight line; along the revealed map the one above the arm is."""
+    arena = make_arena(boxes=[(1.0, 0.0, 0.1, 1.5, 0.0), (0.0, 1.5, 1.0, 0.1, 0.0),
+                              (0.0, -1.5, 1.0, 0.1, 0.0)], half=6.0)
+    config = LTPConfig(enabled=True, goal_distance=goal_distance, w1=0.7, w2=1.3)
+    env, transform = ltp_env(arena, (-0.5, 0.0, 0.0), (4.0, 0.0), config=config)
+    td = env.reset()  # the robot faces the closed end and sees the U from inside
+    inside, outside = [0.3, 0.0], [0.0, 2.4]
+    transform.memory.valid[:] = False
+    insert_points(transform.memory, torch.tensor([[inside, outside]]),
+                  torch.ones(1, 2, dtype=torch.bool), 0.5,
+                  near_obstacle=torch.ones(1, 2, dtype=torch.bool))
+    td["action"] = torch.zeros(1, 2)
+    out = env.step(td)["next"]
+    first = out["ltp", "candidates"][0, 0].tolist()
+    assert first == pytest.approx(inside if goal_distance == "euclidean" else outside)
+    if goal_distance == "revealed":
+        from hmrl.ltp.revealed import path_goal_distance
+
+        d_g = path_goal_distance(transform._field, transform._origin, 0.2,
+                                 torch.tensor([[inside]]), torch.tensor([[4.0, 0.0]]),
+                                 transform._has_field, 24.0)
+        assert float(d_g) > math.dist(inside, (4.0, 0.0)) + 3.0  # out of the U and round
+
+
+def test_revealed_map_state_survives_a_partial_reset_and_a_state_dict():
+    config = LTPConfig(enabled=True, goal_distance="revealed")
+    env, transform = ltp_env(make_arena(boxes=[(2.0, 1.0, 0.1, 0.5, 0.0)], half=6.0),
+                             (0.0, 0.0, 0.0), (3.0, 0.0), n=2, config=config)
+    td = env.reset()
+    assert transform._seen.shape == (2, 120, 120) and transform._seen.any()
+    seen_before = transform._seen[1].clone()
+    transform._seen[0, 0, 0] = True
+    env.reset(td.set("_reset", torch.tensor([[False], [True]])))
+    assert transform._seen[0, 0, 0]  # robot 0 kept its map, robot 1 started again
+    assert torch.equal(transform._seen[1], seen_before)
+    copy = LTPGoal(config)
+    copy.set_extra_state(transform.get_extra_state())
+    assert torch.equal(copy._seen, transform._seen)
+    assert torch.equal(copy._origin, transform._origin)
+
+
+def test_revealed_map_config_is_checked():
+    with pytest.raises(ValueError, match="goal_distance"):
+        LTPConfig(goal_distance="geodesic")
+    with pytest.raises(ValueError, match="too many"):
+        LTPConfig(map_size=500.0, map_resolution=0.1)
