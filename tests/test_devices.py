@@ -64,6 +64,22 @@ def test_mapping_file(tmp_path):
         GamepadMapping.from_file(path)
 
 
+def test_opening_a_keyboard_leaves_the_sound_system_alone(monkeypatch):
+    """pygame.init() would start the mixer, which prints ALSA errors without a sound card
+    (here a dummy sound driver, which pygame.init() would open)."""
+    os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+    monkeypatch.setenv("SDL_AUDIODRIVER", "dummy")
+    import pygame
+
+    pygame.quit()
+    op = KeyboardOperator(robot=0)
+    op.bind(FakeEnv())
+    op.command(None, torch.zeros(3, 2), torch.zeros(3, 1))  # opens pygame
+    assert pygame.display.get_init() and pygame.joystick.get_init()
+    assert pygame.mixer.get_init() is None
+    pygame.quit()
+
+
 def test_keyboard_arrows_and_digits():
     os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
     import pygame

@@ -101,11 +101,15 @@ class _OneRobotOperator:
 
 
 def _init_pygame() -> None:
+    """Only what a keyboard or a gamepad needs (display events, joysticks): not
+    ``pygame.init()``, whose mixer prints ALSA errors on machines without sound."""
     import pygame
 
-    if not pygame.get_init():
-        pygame.init()
-    if not pygame.display.get_init() or pygame.display.get_surface() is None:
+    if not pygame.display.get_init():
+        pygame.display.init()
+    if not pygame.joystick.get_init():
+        pygame.joystick.init()
+    if pygame.display.get_surface() is None:
         # events need a window; headless (SDL_VIDEODRIVER=dummy) works too
         os.environ.setdefault("SDL_VIDEO_ALLOW_SCREENSAVER", "1")
         pygame.display.set_mode((1, 1), flags=pygame.HIDDEN if hasattr(pygame, "HIDDEN") else 0)
