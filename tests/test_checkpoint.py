@@ -62,3 +62,36 @@ def test_flipped_bytes_and_empty_files_fail_by_name(tmp_path):
 def test_checkpoints_of_the_earlier_format_still_load(tmp_path):
     torch.save({"config": {"x": 1}, "actor": {"w": torch.ones(2)}}, tmp_path / "old.pt")
     assert torch.equal(load_checkpoint(tmp_path / "old.pt")["actor"]["w"], torch.ones(2))
+
+
+def test_buffer_dump_holds_only_the_filled_rows_and_resumes_the_write_order(tmp_path):
+    from tensordict import TensorDict
+
+    from hmrl.training.config import AlgoConfig
+    from hmrl.training.td3 import dump_buffer, load_buffer, make_replay_buffer
+
+    def rows(values):
+        values = torch.as_tensor(values, dtype=torch.float32)
+        return TensorDict({"observation": values[:, None].expand(-1, 24).clone(),
+                           "next": {"reward": values[:, None]}}, [len(values)])
+
+    small = AlgoConfig(buffer_size=8, buffer_storage="tensor")
+    buffer = make_replay_buffer(small)
+    buffer.extend(rows(range(13)))  # wrapped: the next write goes to row 5
+    dump_buffer(buffer, tmp_path / "dump")
+    restored = make_replay_buffer(small)
+    load_buffer(restored, tmp_path / "dump")
+    for b in (buffer, restored):
+        b.extend(rows([99]))
+    assert torch.equal(restored.storage[:8]["observation"], buffer.storage[:8]["observation"])
+    assert restored.storage[:8]["next", "reward"].flatten().tolist() == \
+        [8, 9, 10, 11, 12, 99, 6, 7]
+    # a large, nearly empty buffer writes what it holds, not its capacity
+    big = make_replay_buffer(AlgoConfig(buffer_size=1_000_000, buffer_storage="tensor"))
+    big.extend(rows(range(40)))
+    dump_buffer(big, tmp_path / "big")
+    size = sum(f.stat().st_size for f in (tmp_path / "big").rglob("*") if f.is_file())
+    assert size < 40 * 25 * 4 * 4  # 40 rows of 25 floats, with room for metadata
+    with pytest.raises(ValueError, match="do not fit"):
+        load_buffer(make_replay_buffer(AlgoConfig(buffer_size=4, buffer_storage="tensor")),
+                    tmp_path / "big")

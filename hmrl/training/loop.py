@@ -31,6 +31,7 @@ from hmrl.training.checkpoint import load_checkpoint, rng_state, save_checkpoint
 from hmrl.training.config import RunConfig
 from hmrl.training.exploration import RandomWarmup
 from hmrl.training.learner import Learner
+from hmrl.training.td3 import dump_buffer, load_buffer
 
 __all__ = ["CHECKPOINT", "TrainingInterrupted", "save_policy", "train"]
 
@@ -214,7 +215,7 @@ class _Run:
             dump = f"buffer_dump_{self.counters['frames']}"
             partial = run_dir / f"{dump}.partial"  # complete dumps only under their name
             shutil.rmtree(partial, ignore_errors=True)
-            self.learner.buffer.dumps(partial)
+            dump_buffer(self.learner.buffer, partial)
             shutil.rmtree(run_dir / dump, ignore_errors=True)
             partial.rename(run_dir / dump)
         save_checkpoint(run_dir / CHECKPOINT, {
@@ -250,7 +251,7 @@ class _Run:
         dump = state.get("buffer")
         if dump and (self.run_dir / dump).exists():
             try:
-                self.learner.buffer.loads(self.run_dir / dump)
+                load_buffer(self.learner.buffer, self.run_dir / dump)
             except Exception as err:  # a damaged dump: start the buffer afresh, say so
                 import warnings
 

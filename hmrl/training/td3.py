@@ -7,10 +7,12 @@ with TD(0) targets that bootstrap through timeouts (only ``terminated`` stops th
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
+from pathlib import Path
 
 import torch
-from tensordict import TensorDictBase
+from tensordict import TensorDict, TensorDictBase
 from tensordict.nn import TensorDictSequential
 from torchrl.data import LazyMemmapStorage, LazyTensorStorage, TensorDictReplayBuffer, TensorSpec
 from torchrl.data.replay_buffers import RandomSampler
@@ -26,6 +28,8 @@ __all__ = [
     "REPLAY_KEYS",
     "TD3",
     "TwinCriticTD3Loss",
+    "dump_buffer",
+    "load_buffer",
     "make_exploration_policy",
     "make_replay_buffer",
     "make_td3",
@@ -223,6 +227,37 @@ def make_replay_buffer(algo: AlgoConfig, scratch_dir: str | None = None
         storage = LazyTensorStorage(algo.buffer_size)
     return TensorDictReplayBuffer(storage=storage, sampler=RandomSampler(),
                                   batch_size=algo.batch_size)
+
+
+def dump_buffer(buffer: TensorDictReplayBuffer, path: str | Path) -> None:
+    """Write the buffer's filled rows (not its whole capacity, as ``buffer.dumps`` does: 1M
+    preallocated rows are ~200 MB however few were written) and its writer's cursor to the new
+    folder ``path``; :func:`load_buffer` reads it back."""
+    path = Path(path)
+    path.mkdir(parents=True)
+    rows = len(buffer)
+    if rows:
+        buffer.storage[:rows].exclude("index").memmap(path / "rows")
+    writer = {k: int(v) for k, v in buffer._writer.state_dict().items()}
+    (path / "buffer.json").write_text(json.dumps({"rows": rows, "writer": writer}) + "\n")
+
+
+def load_buffer(buffer: TensorDictReplayBuffer, path: str | Path) -> None:
+    """Replace the buffer's content with a :func:`dump_buffer` folder (same row order, so
+    the next write overwrites the same transition as it would have without the pause)."""
+    path = Path(path)
+    meta = json.loads((path / "buffer.json").read_text())
+    rows = int(meta["rows"])
+    capacity = buffer.storage.max_size
+    if rows > capacity:
+        raise ValueError(f"{path}: {rows} rows do not fit a buffer of {capacity}")
+    buffer.empty()
+    if rows:
+        data = TensorDict.load_memmap(path / "rows")
+        if data.batch_size[0] != rows:
+            raise ValueError(f"{path}: {data.batch_size[0]} rows stored, {rows} recorded")
+        buffer.extend(data.clone())
+    buffer._writer.load_state_dict(meta["writer"])
 
 
 def warm_start(td3: TD3, state: dict, model: ModelConfig, source: str) -> str:
