@@ -10,11 +10,26 @@ from pathlib import Path
 from hmrl.experiment import conf_dir, run_config  # noqa: F401 (run_config: public here too)
 
 
+def run_suffix(overrides: str, limit: int = 80) -> str:
+    """The part of a sweep job's folder name after the experiment's (``_<overrides>``; empty
+    without overrides). Slashes become dashes (one folder per job); past ``limit``
+    characters the list is cut and ends in ``~`` and 8 hex digits of its hash, so a sweep
+    with many overrides stays under the file-name limit and distinct variants stay apart."""
+    if not overrides:
+        return ""
+    text = overrides.replace("/", "-")
+    if len(text) > limit:
+        import hashlib
+
+        text = f"{text[:limit - 9]}~{hashlib.sha1(overrides.encode()).hexdigest()[:8]}"
+    return f"_{text}"
+
+
 def _register_resolvers() -> None:
     from omegaconf import OmegaConf
 
     if not OmegaConf.has_resolver("hmrl_suffix"):
-        OmegaConf.register_new_resolver("hmrl_suffix", lambda s: f"_{s}" if s else "")
+        OmegaConf.register_new_resolver("hmrl_suffix", run_suffix)
 
 
 #: launcher option -> (the Hydra plugin module it needs, how to install it)

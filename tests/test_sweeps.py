@@ -220,3 +220,16 @@ def test_a_launcher_without_its_plugin_is_one_line(monkeypatch):
         "hydra/launcher=ray needs Hydra's ray launcher plugin: pip install it"
     assert cli.missing_launcher(["hydra/launcher=joblib"]) is None  # installed with hmrl
     assert cli.missing_launcher(["hydra/launcher=slurm"]) is None
+
+
+def test_sweep_folder_suffix_stays_a_short_single_name():
+    from hmrl.cli import run_suffix
+
+    assert run_suffix("") == ""
+    assert run_suffix("fusion.w_m=0.25") == "_fusion.w_m=0.25"
+    assert run_suffix("human.replay_file=logs/a.jsonl") == "_human.replay_file=logs-a.jsonl"
+    many = ",".join(f"train.option_{i}={i}" for i in range(30))  # was: OSError name too long
+    short = run_suffix(many)
+    assert len(short) == 81 and "/" not in short and short.startswith("_train.option_0=0,")
+    assert run_suffix(many) == short  # the same for every seed of the variant
+    assert run_suffix(many.replace("=29", "=30")) != short  # variants stay apart
