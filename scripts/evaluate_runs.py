@@ -26,17 +26,33 @@ def jobs(root: Path, arenas: list[str], ltp: bool, seed: int = 0):
 
     Every run is evaluated with the same env noise ``seed`` (not its training seed), so that
     all runs meet the same scenarios *and* the same noise: their episodes pair one to one.
+    Each evaluation records the system it measures as its ``name`` (the run's experiment,
+    or ``ltp_drl_on_<experiment>``), which ``report.py --paired`` finds runs by.
     """
     for actor in sorted(root.glob("*/actor.pt")):
         run = actor.parent
         base = [f"eval.checkpoint={quoted(actor)}", f"seed={seed}"]
-        variants = [(run, [])]
+        trained = _experiment_of(run)
+        variants = [(run, [f"name={trained}"] if trained else [])]
         if ltp and run.name.startswith("hmcdm"):
-            variants += [(root / f"ltp_drl_on_{run.name}", ["experiment=ltp_drl"]),
-                         (root / f"hmdrl_on_{run.name}", ["experiment=hmdrl"])]
+            for system in ("ltp_drl", "hmdrl"):
+                variants.append((root / f"{system}_on_{run.name}", [
+                    f"experiment={system}", *([f"name={system}_on_{trained}"] if trained else [])]))
         for folder, extra in variants:
             for arena in arenas:
                 yield folder / f"eval_{arena}", [f"env={arena}", *extra, *base]
+
+
+def _experiment_of(run: Path) -> str | None:
+    """The experiment a run was trained as (the ``name`` in its config.json), if recorded."""
+    import json
+    import re
+
+    try:
+        name = json.loads((run / "config.json").read_text()).get("name")
+    except (OSError, ValueError, AttributeError):
+        return None
+    return name if isinstance(name, str) and re.fullmatch(r"[\w.-]+", name) else None
 
 
 def quoted(path: Path) -> str:

@@ -73,7 +73,8 @@ def test_evaluate_runs_covers_every_checkpoint_and_resumes(tmp_path, capsys):
 
     # sweep folder names hold "=" and "," (the override grammar's): they must still evaluate
     for name in ("hmcdm_x,fusion.w_m=0.25_seed0", "basic_drl_x_seed1"):
-        train(compose_run(*TINY), tmp_path / name)
+        train(compose_run(*TINY, f"name={name.split(',')[0].removesuffix('_seed1')}"),
+              tmp_path / name)
     evaluate_runs = _script("evaluate_runs")  # in-process: the script's logic is under test
     args = [str(tmp_path), "--ltp", "--epochs", "1", "--episodes", "2", "eval.num_robots=2",
             "env.termination.max_steps=40"]
@@ -88,6 +89,15 @@ def test_evaluate_runs_covers_every_checkpoint_and_resumes(tmp_path, capsys):
     record = json.loads((tmp_path / "basic_drl_x_seed1/eval_standard/eval_config.json")
                         .read_text())
     assert record["seed"] == 0 and record["eval"]["checkpoint"].endswith("seed1/actor.pt")
+    # each evaluation records the system it measures, so the report finds it by experiment
+    from hmrl.reporting import load_evaluations, pair_labels
+
+    records = load_evaluations(tmp_path)
+    systems = {r.path.parent.name: r.experiment for r in records}
+    assert systems[variant] == "hmcdm_x"  # the run's, not the evaluation's default experiment
+    assert systems[f"ltp_drl_on_{variant}"] == "ltp_drl_on_hmcdm_x"
+    assert pair_labels(records, "ltp_drl_on_hmcdm_x", "hmcdm_x") == \
+        [("ltp_drl_on_hmcdm_x,fusion.w_m=0.25", "hmcdm_x,fusion.w_m=0.25")]
     capsys.readouterr()
     assert evaluate_runs.main(args) == 0
     assert capsys.readouterr().out.count("skip (done)") == 4

@@ -25,6 +25,7 @@ ltp:                           # Algorithm 2 as written: LTPs drive whenever the
   engage: always               # (the setting these runs were measured with; ltp=tuned now
   pull_back: false             # engages them only after a stall)
   obstacle_clearance: 0.4
+  goal_distance: euclidean     # (straight-line d_g, as measured; ltp=tuned: along the revealed map)
 algo:
   init_random_frames: 0        # the policy acts from the start
   sigma_init: 0.1              # the H-MCDM run's final exploration std, kept

@@ -1,4 +1,4 @@
-# hmrl's LTP defaults: the paper's LTP settings (Table 1) with three changes, each chosen by an
+# hmrl's LTP defaults: the paper's LTP settings (Table 1) with four changes, each chosen by an
 # experiment on scenarios disjoint from the reported ones (docs/results.md):
 # - the weights swapped towards the goal (w1 = 0.7, w2 = 1.3): on evaluation scenarios 0-199 of
 #   env=trap_field Table 1's w1 = 1.3, w2 = 0.7 made the robot wander and collide ("Choosing
@@ -7,7 +7,11 @@
 #   LTPs drive only while the policy is stuck; always-on LTPs cost the policies that cope
 #   ("When LTPs engage", tuning range 100000-100099 of the five suite families);
 # - pull_back with obstacle_clearance 0.5 m (collision 0.35 m + 0.15 m): points are kept clear
-#   of obstacles instead of lying on the free space's boundary (same experiment).
+#   of obstacles instead of lying on the free space's boundary (same experiment);
+# - goal_distance: revealed: d_g is the path length on the map the robot's lidar revealed in
+#   the episode, not the straight line, so points behind a wall already seen (inside a U, the
+#   start room's far wall) stop looking near the goal ("d_g along the revealed map", same
+#   tuning range).
 # The default of ltp_drl and hmdrl; ltp=paper is Table 1 (LTPs always engaged).
 defaults:
   - paper
@@ -18,3 +22,4 @@ engage: stalled
 stall_steps: 25
 pull_back: true
 obstacle_clearance: 0.5
+goal_distance: revealed
