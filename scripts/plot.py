@@ -96,7 +96,10 @@ def main(argv: list[str] | None = None) -> int:
     from hmrl import plots
 
     if args.figure == "seeds":
-        print(*plots.seed_success(args.results, args.label, args.out, args.arena))
+        try:
+            print(*plots.seed_success(args.results, args.label, args.out, args.arena))
+        except ValueError as err:  # nothing to draw: one line, not a traceback
+            parser.error(str(err))
         return 0
     if args.figure == "suite":
         from hmrl.reporting import aggregate, load_evaluations

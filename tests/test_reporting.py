@@ -111,6 +111,11 @@ def test_plot_writes_png_and_svg(tmp_path):
         png, svg = out.with_suffix(".png"), out.with_suffix(".svg")
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 5000
         assert b"<svg" in svg.read_bytes()[:500]
+    # a label with no evaluations: one line and exit 2 (argparse's), not a traceback
+    with pytest.raises(SystemExit) as stop:
+        plot.main(["seeds", "--results", str(tmp_path), "--label", "nothing_here",
+                   "--out", str(tmp_path / "seeds")])
+    assert stop.value.code == 2
 
 
 def test_sign_test_by_hand():
