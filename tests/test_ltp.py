@@ -515,7 +515,8 @@ def test_revealed_map_marks_returns_and_drops_those_off_the_grid():
     returns = torch.tensor([[[0.5, 1.5], [3.9, 0.1], [4.1, 0.0]],
                             [[-1.9, -1.9], [0.0, 0.0], [5.0, 5.0]]])
     ok = torch.tensor([[True, True, True], [True, False, True]])
-    mark_returns(seen, origin, 1.0, returns, ok)
+    assert mark_returns(seen, origin, 1.0, returns, ok).tolist() == [True, True]
+    assert mark_returns(seen, origin, 1.0, returns, ok).tolist() == [False, False]  # seen
     expected = torch.zeros_like(seen)
     expected[0, 1, 0] = expected[0, 0, 3] = True  # (x 0.5, y 1.5) is row 1, column 0
     expected[1, 0, 0] = True  # the max-range reading and the one off the grid are dropped

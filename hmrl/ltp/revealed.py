@@ -36,14 +36,19 @@ def grid_cells(xy: torch.Tensor, origin: torch.Tensor, resolution: float, size: 
 
 
 def mark_returns(seen: torch.Tensor, origin: torch.Tensor, resolution: float,
-                 returns_xy: torch.Tensor, returns_ok: torch.Tensor) -> None:
+                 returns_xy: torch.Tensor, returns_ok: torch.Tensor) -> torch.Tensor:
     """Set the cells of ``seen`` ``[N, S, S]`` (bool, in place) that hold a lidar return:
     ``returns_xy`` ``[N, B, 2]`` world-frame end points, ``returns_ok`` ``[N, B]`` (a real
-    return, not max range). Returns outside the grid are dropped."""
+    return, not max range). Returns outside the grid are dropped. Returns ``[N]``: whether
+    a robot's map gained a cell."""
     rows, cols, inside = grid_cells(returns_xy, origin, resolution, seen.shape[-1])
     keep = returns_ok & inside
     robot = torch.arange(seen.shape[0])[:, None].expand_as(rows)
-    seen[robot[keep], rows[keep], cols[keep]] = True
+    index = (robot[keep], rows[keep], cols[keep])
+    changed = torch.zeros(seen.shape[0], dtype=torch.bool)
+    changed[index[0][~seen[index]]] = True
+    seen[index] = True
+    return changed
 
 
 def path_field(seen: np.ndarray, goal_cell: tuple[int, int], resolution: float,

@@ -53,7 +53,7 @@ _OUT = ("candidates", "scores", "shown", "selected", "engaged", "armed", "count"
         "override", "pressed", "global_goal_polar")
 #: per-robot decision state besides the two memories (attributes ``_<name>``)
 _DECISION_STATE = ("selected", "steps_on", "human", "shown", "shown_ok", "best", "since",
-                   "armed", "seen", "origin", "field", "has_field", "field_age")
+                   "armed", "seen", "origin", "field", "has_field", "field_age", "map_changed")
 
 
 class LTPGoal(Transform):
@@ -125,6 +125,7 @@ class LTPGoal(Transform):
         self._field = torch.full((n, side, side), torch.inf)
         self._has_field = torch.zeros(n, dtype=torch.bool)
         self._field_age = torch.zeros(n, dtype=torch.int64)
+        self._map_changed = torch.zeros(n, dtype=torch.bool)  # since the field was computed
 
     def _map_side(self) -> int:
         cfg = self.config
@@ -234,23 +235,28 @@ class LTPGoal(Transform):
     def _map_goal_distance(self, pose: torch.Tensor, goal: torch.Tensor, hits: torch.Tensor,
                            hit_ok: torch.Tensor) -> torch.Tensor:
         """Adds this scan's returns to the revealed map, recomputes the path field of robots
-        whose LTPs may drive (every ``map_replan_every`` steps) and returns d_g [N, C] of the
-        stored points along it."""
+        whose LTPs may drive (every ``map_replan_every`` steps, when the map has changed
+        since: an unchanged map gives the same field) and returns d_g [N, C] of the stored
+        points along it."""
         cfg = self.config
         new = torch.isnan(self._origin).any(-1)
         self._origin[new] = 0.5 * (pose[new, :2] + goal[new]) - 0.5 * cfg.map_size
-        mark_returns(self._seen, self._origin, cfg.map_resolution, hits, hit_ok)
+        self._map_changed |= mark_returns(self._seen, self._origin, cfg.map_resolution, hits,
+                                          hit_ok)
         side = self._seen.shape[-1]
         goal_rows, goal_cols, goal_inside = grid_cells(goal[:, None], self._origin,
                                                        cfg.map_resolution, side)
         due = self._armed & goal_inside[:, 0] & (
             ~self._has_field | (self._field_age >= cfg.map_replan_every))
-        for i in due.nonzero().flatten().tolist():
+        # an unchanged map gives the same field: skip the computation, keep the cadence
+        compute = due & (~self._has_field | self._map_changed)
+        for i in compute.nonzero().flatten().tolist():
             field = path_field(self._seen[i].numpy(), (int(goal_rows[i, 0]),
                                                        int(goal_cols[i, 0])),
                                cfg.map_resolution, cfg.map_inflation)
             self._field[i] = torch.from_numpy(field)
         self._has_field |= due
+        self._map_changed &= ~compute
         self._field_age = torch.where(due, 0, self._field_age + 1)
         return path_goal_distance(self._field, self._origin, cfg.map_resolution, self.memory.xy,
                                   goal, self._has_field, cfg.map_size)
