@@ -604,3 +604,27 @@ def test_revealed_map_config_is_checked():
         LTPConfig(goal_distance="geodesic")
     with pytest.raises(ValueError, match="too many"):
         LTPConfig(map_size=500.0, map_resolution=0.1)
+
+
+def test_the_sensor_map_chooser_works_without_the_true_geometry(monkeypatch):
+    """The non-privileged chooser never reads the arena: with the true map's geometry made
+    unreadable it still ranks and presses (the oracle, map=true, cannot)."""
+    env, operator = _guided_u_trap("sensor")
+    oracle_env, _ = _guided_u_trap("true")
+    td, oracle_td = env.reset(), oracle_env.reset()
+    arena = env.base_env.scenarios[0].arena
+
+    def no_geometry(*args, **kwargs):
+        raise AssertionError("the sensor-map chooser read the true arena")
+
+    monkeypatch.setattr(type(arena), "clearance", no_geometry)
+    looks = []
+    seen_field = operator._seen_field
+    monkeypatch.setattr(operator, "_seen_field", lambda i: looks.append(i) or seen_field(i))
+    for _ in range(3):
+        td["action"] = torch.tensor([[-1.0, 0.0]])
+        td = env.step(td)["next"]
+    assert looks == [0, 0, 0]  # it ranked the shown LTPs every step, on its own map
+    oracle_td["action"] = torch.tensor([[-1.0, 0.0]])
+    with pytest.raises(AssertionError, match="read the true arena"):
+        oracle_env.step(oracle_td)

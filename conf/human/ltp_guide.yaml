@@ -1,4 +1,5 @@
-# HM-DRL decision phase: the simulated person only picks LTPs (keys 0-9), never steers.
+# HM-DRL decision phase: the simulated person only picks LTPs (keys 0-9), never steers; it
+# ranks them on the map its lidar revealed (map: sensor, from expert; map: "true" is the oracle).
 defaults:
   - expert
   - _self_
