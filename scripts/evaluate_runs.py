@@ -7,7 +7,9 @@ evaluated as ``ltp_drl_on_<run>/`` and ``hmdrl_on_<run>/``. Finished evaluations
 when their recorded protocol (epochs, episodes, noise seed) is the one asked for (rerun the
 command after an interruption; ``--force`` redoes them); several copies of the
 command may run side by side (each evaluation is claimed by one). A failing evaluation is
-reported at the end and the others still run. Then ``python scripts/report.py --results DIR``.
+reported at the end and the others still run. Exit status: 0 when every evaluation is done,
+1 when one failed, 3 when some were left to another copy still at work (listed: rerun once it
+is done, so that none is taken for finished). Then ``python scripts/report.py --results DIR``.
 
 Run: ``python scripts/evaluate_runs.py DIR [--env standard trap_field] [--ltp]
 [--epochs 20 --episodes 50] [--seed 0] [extra Hydra overrides ...]``.
@@ -111,7 +113,7 @@ def main(argv: list[str] | None = None) -> int:
     if not todo:
         print(f"evaluate_runs: no */actor.pt under {args.root}", file=sys.stderr)
         return 1
-    failed = []
+    failed, elsewhere = [], []
     for out, overrides in todo:
         if (out / "summary.json").exists() and not args.force:
             if same_protocol(out, args.epochs, args.episodes, args.seed):
@@ -121,6 +123,7 @@ def main(argv: list[str] | None = None) -> int:
         lock = claim(out)
         if lock is None:
             print(f"skip (another evaluate_runs.py is on it): {out}")
+            elsewhere.append(out)
             continue
         overrides = [*overrides, f"eval.epochs={args.epochs}",
                      f"eval.episodes_per_epoch={args.episodes}",
@@ -136,7 +139,11 @@ def main(argv: list[str] | None = None) -> int:
             lock.release()
     for out, why in failed:
         print(f"FAILED {out}: {why}", file=sys.stderr)
-    return 1 if failed else 0
+    if elsewhere:
+        print(f"evaluate_runs: {len(elsewhere)} evaluation(s) still with another "
+              f"evaluate_runs.py, not finished here (rerun when it is done): "
+              f"{', '.join(str(o) for o in elsewhere)}", file=sys.stderr)
+    return 1 if failed else 3 if elsewhere else 0
 
 
 if __name__ == "__main__":

@@ -220,6 +220,18 @@ def test_evaluate_runs_claims_each_evaluation_for_one_process(tmp_path):
     lock.release()
 
 
+def test_evaluate_runs_does_not_pass_off_evaluations_left_to_another_copy(tmp_path, capsys):
+    mod = _script("evaluate_runs")
+    (tmp_path / "run_seed0").mkdir()
+    (tmp_path / "run_seed0" / "actor.pt").write_bytes(b"")  # never loaded: the job is held
+    held = mod.claim(tmp_path / "run_seed0" / "eval_standard")
+    try:
+        assert mod.main([str(tmp_path)]) == 3  # not 0: nothing was finished here
+    finally:
+        held.release()
+    assert "1 evaluation(s) still with another evaluate_runs.py" in capsys.readouterr().err
+
+
 def test_a_launcher_without_its_plugin_is_one_line(monkeypatch):
     """Hydra itself recurses to a RecursionError when a launcher's plugin is missing."""
     import hmrl.cli as cli
