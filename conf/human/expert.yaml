@@ -21,3 +21,4 @@ simulated:
   ltp_guidance: false      # picks local target points (HM-DRL; see human/ltp_guide)
   ltp_decision_every: 10
   ltp_error_rate: 0.0
+  ltp_when: always         # always: looks whenever LTPs are shown | stalled: only while LTPs may drive

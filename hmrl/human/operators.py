@@ -101,7 +101,9 @@ class SimulatedOperatorConfig:
     lowest cost-to-go to the goal on its ``map`` (``true``: privileged, the real map;
     ``sensor``: only what the lidar has revealed this episode, unseen space free, as a person
     at the console sees it) when it is not the one being driven to; with ``ltp_error_rate``
-    it presses a random shown number instead.
+    it presses a random shown number instead. ``ltp_when``: ``always`` (it looks whenever
+    LTPs are shown) or ``stalled`` (only while LTPs may drive, ``("ltp", "armed")``: a person
+    who steps in when the robot is stuck and leaves a robot that makes progress alone).
     """
 
     map: str = "true"
@@ -123,10 +125,13 @@ class SimulatedOperatorConfig:
     ltp_guidance: bool = False
     ltp_decision_every: int = 10
     ltp_error_rate: float = 0.0
+    ltp_when: str = "always"
 
     def __post_init__(self) -> None:
         if self.map not in ("true", "sensor"):
             raise ValueError(f"operator map must be 'true' or 'sensor', got {self.map!r}")
+        if self.ltp_when not in ("always", "stalled"):
+            raise ValueError(f"ltp_when must be 'always' or 'stalled', got {self.ltp_when!r}")
         if self.compensation not in ("none", "full"):
             raise ValueError(f"compensation must be 'none' or 'full', got {self.compensation!r}")
         if self.ltp_decision_every < 1:
@@ -397,7 +402,10 @@ class SimulatedOperator:
         shown = tensordict["ltp", "shown"].numpy()
         selected = tensordict["ltp", "selected"].double().numpy()
         engaged = tensordict["ltp", "engaged"].reshape(n).numpy()
-        for i in np.flatnonzero(steps % cfg.ltp_decision_every == 0):
+        looks = steps % cfg.ltp_decision_every == 0
+        if cfg.ltp_when == "stalled":
+            looks &= tensordict["ltp", "armed"].reshape(n).numpy()
+        for i in np.flatnonzero(looks):
             ok = np.flatnonzero(shown[i])
             if ok.size == 0:
                 continue
