@@ -222,7 +222,8 @@ def test_removal_rules_visited_blocked_and_unreachable():
     assert (torch.linalg.vector_norm(stored - selected, dim=-1) > 1e-6).all()
 
 
-def _guided_u_trap(operator_map: str):
+def _guided_u_trap(operator_map: str, ltp_when: str = "always",
+                   ltp_config: LTPConfig | None = None):
     """A U-trap open to the left, the goal behind its closed end, the robot inside looking
     out; LTPs with a simulated person choosing them on ``operator_map`` every step."""
     from hmrl.human import HMCDMFusion, HumanInput, MachineWeight, SimulatedOperator
@@ -232,10 +233,11 @@ def _guided_u_trap(operator_map: str):
                               (0.0, -1.5, 1.0, 0.1, 0.0)], half=6.0)
     operator = SimulatedOperator(SimulatedOperatorConfig(
         map=operator_map, bout_probability=0.0, alert_response=0.0, ltp_guidance=True,
-        ltp_decision_every=1, ltp_error_rate=0.0))
+        ltp_decision_every=1, ltp_error_rate=0.0, ltp_when=ltp_when))
     weight = MachineWeight()
     base = fixed_env(arena, (-0.3, 0.0, math.pi), (4.0, 0.0))
-    env = TransformedEnv(base, Compose(LTPGoal(LTPConfig(enabled=True)), nav_observation(),
+    env = TransformedEnv(base, Compose(LTPGoal(ltp_config or LTPConfig(enabled=True)),
+                                       nav_observation(),
                                        LocalOptimumDetector(), HMCDMFusion(weight),
                                        HumanInput(operator, weight)))
     return env, operator
@@ -488,6 +490,26 @@ def test_while_the_goal_drives_the_policy_sees_exactly_the_plain_observation():
         action = torch.tensor([[0.8, -0.1]])
         a["action"], b["action"] = action, action.clone()
         a, b = plain.step(a)["next"], env.step(b)["next"]
+
+
+@pytest.mark.parametrize("ltp_when", ["always", "stalled"])
+def test_the_chooser_steps_in_only_while_ltps_may_drive_when_asked(ltp_when):
+    """ltp_when=stalled: no key press while the goal drives (LTPs not armed), then presses
+    once the robot has stalled (here: standing still for stall_steps)."""
+    config = LTPConfig(enabled=True, engage="stalled", stall_steps=3)
+    env, _ = _guided_u_trap("true", ltp_when, config)
+    td = env.reset()
+    pressed, armed = [], []
+    for _ in range(6):
+        td["action"] = torch.tensor([[-1.0, 0.0]])  # v = 0: no progress towards the goal
+        td = env.step(td)["next"]
+        pressed.append(bool(td["ltp", "pressed"].any()))
+        armed.append(bool(td["ltp", "armed"].any()))
+    assert armed == [False, False, True, True, True, True]
+    if ltp_when == "always":
+        assert pressed[0]
+    else:
+        assert not any(pressed[:3]) and any(pressed[3:])
 
 
 def test_the_sensor_map_chooser_uses_only_what_the_lidar_revealed():
