@@ -223,7 +223,7 @@ def test_removal_rules_visited_blocked_and_unreachable():
 
 
 def _guided_u_trap(operator_map: str, ltp_when: str = "always",
-                   ltp_config: LTPConfig | None = None):
+                   ltp_config: LTPConfig | None = None, ltp_margin: float = 0.0):
     """A U-trap open to the left, the goal behind its closed end, the robot inside looking
     out; LTPs with a simulated person choosing them on ``operator_map`` every step."""
     from hmrl.human import HMCDMFusion, HumanInput, MachineWeight, SimulatedOperator
@@ -233,7 +233,7 @@ def _guided_u_trap(operator_map: str, ltp_when: str = "always",
                               (0.0, -1.5, 1.0, 0.1, 0.0)], half=6.0)
     operator = SimulatedOperator(SimulatedOperatorConfig(
         map=operator_map, bout_probability=0.0, alert_response=0.0, ltp_guidance=True,
-        ltp_decision_every=1, ltp_error_rate=0.0, ltp_when=ltp_when))
+        ltp_decision_every=1, ltp_error_rate=0.0, ltp_when=ltp_when, ltp_margin=ltp_margin))
     weight = MachineWeight()
     base = fixed_env(arena, (-0.3, 0.0, math.pi), (4.0, 0.0))
     env = TransformedEnv(base, Compose(LTPGoal(ltp_config or LTPConfig(enabled=True)),
@@ -510,6 +510,23 @@ def test_the_chooser_steps_in_only_while_ltps_may_drive_when_asked(ltp_when):
         assert pressed[0]
     else:
         assert not any(pressed[:3]) and any(pressed[3:])
+
+
+@pytest.mark.parametrize("margin", [0.0, 50.0])
+def test_the_chooser_leaves_a_good_enough_target_alone(margin):
+    """ltp_margin: while an LTP drives, the person presses only when the best shown point
+    is more than the margin nearer the goal (cost-to-go) than the one driven to."""
+    env, operator = _guided_u_trap("true", ltp_margin=margin)
+    td = env.reset()
+    assert td["ltp", "engaged"].all()
+    td["action"] = torch.tensor([[-1.0, 0.0]])
+    out = env.step(td)["next"]
+    field, origin, shape = operator._true_field(0)
+    driven = field[operator._cell(td["ltp", "selected"][0].double().numpy(), origin, shape)]
+    shown = td["ltp", "candidates"][0][td["ltp", "shown"][0]].double().numpy()
+    gain = driven - min(field[operator._cell(p, origin, shape)] for p in shown)
+    assert 0 < gain < 50.0  # the heuristic's target is worse, by less than 50 m
+    assert bool(out["ltp", "pressed"].all()) == (margin == 0.0)
 
 
 def test_the_sensor_map_chooser_uses_only_what_the_lidar_revealed():

@@ -104,6 +104,9 @@ class SimulatedOperatorConfig:
     it presses a random shown number instead. ``ltp_when``: ``always`` (it looks whenever
     LTPs are shown) or ``stalled`` (only while LTPs may drive, ``("ltp", "armed")``: a person
     who steps in when the robot is stuck and leaves a robot that makes progress alone).
+    ``ltp_margin`` (m): while an LTP drives, press only when its cost-to-go exceeds the best
+    shown one's by more than this (0: whenever they differ): a person who accepts the
+    system's target unless it is clearly worse.
     """
 
     map: str = "true"
@@ -126,6 +129,7 @@ class SimulatedOperatorConfig:
     ltp_decision_every: int = 10
     ltp_error_rate: float = 0.0
     ltp_when: str = "always"
+    ltp_margin: float = 0.0
 
     def __post_init__(self) -> None:
         if self.map not in ("true", "sensor"):
@@ -136,6 +140,8 @@ class SimulatedOperatorConfig:
             raise ValueError(f"compensation must be 'none' or 'full', got {self.compensation!r}")
         if self.ltp_decision_every < 1:
             raise ValueError("ltp_decision_every must be >= 1 step")
+        if self.ltp_margin < 0:
+            raise ValueError(f"ltp_margin must be >= 0 m, got {self.ltp_margin}")
         for name in ("bout_probability", "alert_response", "ltp_error_rate"):
             if not 0 <= getattr(self, name) <= 1:
                 raise ValueError(f"{name} must be in [0, 1]")
@@ -416,6 +422,10 @@ class SimulatedOperator:
                                     else self._seen_field(int(i)))
             cost = np.array([field[self._cell(candidates[i, k], origin, shape)] for k in ok])
             best = int(ok[int(np.argmin(cost))])
+            if engaged[i] and cfg.ltp_margin > 0:  # the system's target is good enough?
+                current = field[self._cell(selected[i], origin, shape)]
+                if current <= cost.min() + cfg.ltp_margin:
+                    continue
             if not engaged[i] or not np.allclose(candidates[i, best], selected[i]):
                 choice[i] = best
         return torch.from_numpy(choice)
