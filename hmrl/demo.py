@@ -12,7 +12,7 @@
 prints the comparison table (:func:`hmrl.reporting.markdown_table`) and writes
 ``<out>/<model>/eval_<env>/`` (the ``hmrl-eval`` files), ``<out>/epochs.png|svg`` (per-epoch
 success box plot and counts) and ``<out>/trajectory.png|svg`` (one HM-DRL episode with its
-LTPs). ``--episodes`` is the total per model (the paper's protocol is ``hmrl-eval
+LTPs, on ``--trajectory-env``, default ``cul_de_sac``). ``--episodes`` is the total per model (the paper's protocol is ``hmrl-eval
 eval=paper``: 5,000).
 
 Then a quick benchmark suite (``--suite-episodes`` per family, 0 to skip; the full one is
@@ -49,6 +49,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--epochs", type=int, default=4)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--env", default="standard", help="arena preset (conf/env)")
+    parser.add_argument("--trajectory-env", default="cul_de_sac",
+                        help="arena of the HM-DRL trajectory figure: LTPs engage only once "
+                             "the policy stalls, which an open arena seldom makes it do")
     parser.add_argument("--out", type=Path, default=Path("demo_out"))
     parser.add_argument("--suite-episodes", type=int, default=10,
                         help="episodes per benchmark family (0: no suite)")
@@ -113,11 +116,11 @@ def _trajectory(args):
     from hmrl.plots import trajectory
     from hmrl.training.policy import load_actor
 
-    cfg = compose([f"env={args.env}", "experiment=hmdrl", f"seed={args.seed}"])
+    cfg = compose([f"env={args.trajectory_env}", "experiment=hmdrl", f"seed={args.seed}"])
     ep = run_episode(cfg, load_actor(HMCDM), args.seed)
     return trajectory(ep["arena"], ep["poses"], ep["goal"], args.out / "trajectory",
                       ltps=ep["ltps"],
-                      title=f"HM-DRL on hmcdm_300k seed 0, env={args.env} scenario "
+                      title=f"HM-DRL on hmcdm_300k seed 0, env={args.trajectory_env} scenario "
                             f"{args.seed}: {ep['outcome']} in {ep['steps']} steps, "
                             f"{ep['presses']} LTP key presses")
 

@@ -69,7 +69,8 @@ def test_headless_session_writes_frames_and_a_replayable_recording(tmp_path):
     record = tmp_path / "session.jsonl"
     main(["--mode", "hmdrl", "--checkpoint", str(HMCDM), "--headless", "--steps", "12",
           "--frames", str(tmp_path / "frames"), "--record", str(record), "human=ltp_guide",
-          "human.simulated.ltp_decision_every=1"])
+          "human.simulated.ltp_decision_every=1", "human.simulated.ltp_when=always",
+          "human.simulated.ltp_margin=0"])  # looks every step, stalled or not
     frames = sorted((tmp_path / "frames").glob("frame_*.png"))
     assert len(frames) == 12
     lines = [json.loads(x) for x in record.read_text().splitlines()]
