@@ -12,8 +12,8 @@
 prints the comparison table (:func:`hmrl.reporting.markdown_table`) and writes
 ``<out>/<model>/eval_<env>/`` (the ``hmrl-eval`` files), ``<out>/epochs.png|svg`` (per-epoch
 success box plot and counts) and ``<out>/trajectory.png|svg`` (one HM-DRL episode with its
-LTPs, on ``--trajectory-env``, default ``cul_de_sac``). ``--episodes`` is the total per model (the paper's protocol is ``hmrl-eval
-eval=paper``: 5,000).
+LTPs, on ``--trajectory-env``, default ``cul_de_sac``). ``--episodes`` is the total per
+model (the paper's protocol is ``hmrl-eval eval=paper``: 5,000).
 
 Then a quick benchmark suite (``--suite-episodes`` per family, 0 to skip; the full one is
 ``hmrl-bench``, docs/benchmark.md): the same four systems on the families
