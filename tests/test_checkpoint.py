@@ -44,21 +44,6 @@ def test_a_file_that_would_run_code_is_refused_and_runs_nothing(tmp_path, wrappe
     assert not marker.exists()
 
 
-def test_flipped_bytes_and_empty_files_fail_by_name(tmp_path):
-    path = save_checkpoint(tmp_path / "c.pt", {"w": torch.randn(20_000)})
-    data = bytearray(path.read_bytes())
-    middle = len(data) // 2
-    data[middle:middle + 2000] = bytes(b ^ 0xFF for b in data[middle:middle + 2000])
-    path.write_bytes(bytes(data))
-    with pytest.raises(CheckpointError, match="damaged"):
-        load_checkpoint(path)
-    path.write_bytes(b"")
-    with pytest.raises(CheckpointError, match="empty"):
-        load_checkpoint(path)
-    with pytest.raises(FileNotFoundError):
-        load_checkpoint(tmp_path / "missing.pt")
-
-
 def test_checkpoints_of_the_earlier_format_still_load(tmp_path):
     torch.save({"config": {"x": 1}, "actor": {"w": torch.ones(2)}}, tmp_path / "old.pt")
     assert torch.equal(load_checkpoint(tmp_path / "old.pt")["actor"]["w"], torch.ones(2))
@@ -95,31 +80,3 @@ def test_buffer_dump_holds_only_the_filled_rows_and_resumes_the_write_order(tmp_
     with pytest.raises(ValueError, match="do not fit"):
         load_buffer(make_replay_buffer(AlgoConfig(buffer_size=4, buffer_storage="tensor")),
                     tmp_path / "big")
-
-
-def test_kills_inside_the_checkpoint_write_keep_a_whole_checkpoint(tmp_path):
-    """SIGKILL aimed at a process that does nothing but rewrite last.pt (5 MB, so a kill
-    lands inside torch.save, the fsync or the rename): the file always loads whole."""
-    import signal
-    import time
-
-    path = tmp_path / "last.pt"
-    save_checkpoint(path, {"version": 0, "blob": torch.zeros(1)})
-    rng = np.random.default_rng(0)
-    for kill in range(5):
-        pid = os.fork()
-        if pid == 0:  # the child: rewrite forever, until killed; never back into pytest
-            try:
-                version = 1
-                while True:
-                    save_checkpoint(path, {"version": version,
-                                           "blob": torch.randn(1_250_000)})
-                    version += 1
-            finally:
-                os._exit(1)
-        time.sleep(float(rng.uniform(0.02, 0.2)))
-        os.kill(pid, signal.SIGKILL)
-        os.waitpid(pid, 0)
-        state = load_checkpoint(path)  # whole: the digest matches
-        assert isinstance(state["version"], int), kill
-        assert state["version"] == 0 or state["blob"].shape == (1_250_000,)

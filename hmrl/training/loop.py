@@ -275,7 +275,7 @@ class _Run:
 def _carrier(collector):
     """The env's next input that the collector carries between batches. TorchRL keeps it in a
     private attribute (its own resume starts new episodes); hmrl saves and restores it so a
-    resumed run continues exactly (tests/test_resume.py fails if TorchRL changes it)."""
+    resumed run continues exactly (tests/test_faults.py fails if TorchRL changes it)."""
     return collector._carrier
 
 

@@ -1,6 +1,10 @@
-"""Exact resume: a run killed (SIGKILL, then Ctrl-C) at random moments and resumed each time
-ends where an uninterrupted run ends: the same frame counter, w_m schedule, metrics rows and
-final actor."""
+"""Fault injection: what survives which fault (the table of docs/training.md).
+
+Kills: a run killed (SIGKILL, then Ctrl-C) at random moments and resumed each time ends where
+an uninterrupted run ends (the same frame counter, w_m schedule, metrics rows and final
+actor); SIGKILLs aimed inside the checkpoint write leave a whole checkpoint. Damaged files:
+flipped bytes and truncated checkpoints, a damaged buffer dump, a killed write's leftovers.
+Two writers: one run or evaluation folder, one writer."""
 
 import csv
 import os
@@ -11,12 +15,15 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 import torch
 
-from hmrl.experiment import compose
+from hmrl.cli import user_error_message
+from hmrl.experiment import compose, evaluate_run
+from hmrl.locks import LOCK_NAME, FolderBusyError, folder_lock
 from hmrl.training import train
-from hmrl.training.checkpoint import load_checkpoint
+from hmrl.training.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 
 ROOT = Path(__file__).resolve().parents[1]
 RUN = ["experiment=hmcdm", "train=smoke", "train.total_frames=800", "model=small",
@@ -165,3 +172,75 @@ def test_leftovers_of_a_killed_write_are_removed_when_the_run_resumes(tmp_path):
     train(compose([*longer, "resume=true"]), run_dir)
     assert not any(p.exists() for p in leftovers)
     assert not list(run_dir.glob("*.partial"))
+
+
+# ---------------------------------------------------------------- two writers
+def test_a_held_folder_is_refused_and_released_after(tmp_path):
+    with folder_lock(tmp_path / "run") as path:
+        assert path.name == LOCK_NAME and path.read_text().strip().isdigit()
+        with pytest.raises(FolderBusyError, match=r"in use by another hmrl process \(pid"):
+            with folder_lock(tmp_path / "run"):
+                pass
+    with folder_lock(tmp_path / "run"):  # released when the block ends
+        pass
+
+
+def test_an_evaluation_into_a_busy_folder_fails_in_one_line(tmp_path):
+    cfg = compose(["eval.scripted=gap_follower", "eval.epochs=1",
+                   "eval.episodes_per_epoch=1"], config_name="eval")
+    with folder_lock(tmp_path), pytest.raises(FolderBusyError) as err:
+        evaluate_run(cfg, tmp_path)
+    assert "in use by another hmrl process" in user_error_message(err.value)
+    assert not (tmp_path / "summary.json").exists()  # nothing half-written by the loser
+
+
+def test_a_training_into_a_busy_run_folder_is_refused(tmp_path):
+    from hmrl.training import train
+
+    cfg = compose(["train=smoke", "algo.init_random_frames=80"])
+    with folder_lock(tmp_path / "run"), pytest.raises(FolderBusyError):
+        train(cfg, tmp_path / "run")
+
+
+# ---------------------------------------------------------------- checkpoint files
+def test_flipped_bytes_and_empty_files_fail_by_name(tmp_path):
+    path = save_checkpoint(tmp_path / "c.pt", {"w": torch.randn(20_000)})
+    data = bytearray(path.read_bytes())
+    middle = len(data) // 2
+    data[middle:middle + 2000] = bytes(b ^ 0xFF for b in data[middle:middle + 2000])
+    path.write_bytes(bytes(data))
+    with pytest.raises(CheckpointError, match="damaged"):
+        load_checkpoint(path)
+    path.write_bytes(b"")
+    with pytest.raises(CheckpointError, match="empty"):
+        load_checkpoint(path)
+    with pytest.raises(FileNotFoundError):
+        load_checkpoint(tmp_path / "missing.pt")
+
+
+def test_kills_inside_the_checkpoint_write_keep_a_whole_checkpoint(tmp_path):
+    """SIGKILL aimed at a process that does nothing but rewrite last.pt (5 MB, so a kill
+    lands inside torch.save, the fsync or the rename): the file always loads whole."""
+    import signal
+    import time
+
+    path = tmp_path / "last.pt"
+    save_checkpoint(path, {"version": 0, "blob": torch.zeros(1)})
+    rng = np.random.default_rng(0)
+    for kill in range(5):
+        pid = os.fork()
+        if pid == 0:  # the child: rewrite forever, until killed; never back into pytest
+            try:
+                version = 1
+                while True:
+                    save_checkpoint(path, {"version": version,
+                                           "blob": torch.randn(1_250_000)})
+                    version += 1
+            finally:
+                os._exit(1)
+        time.sleep(float(rng.uniform(0.02, 0.2)))
+        os.kill(pid, signal.SIGKILL)
+        os.waitpid(pid, 0)
+        state = load_checkpoint(path)  # whole: the digest matches
+        assert isinstance(state["version"], int), kill
+        assert state["version"] == 0 or state["blob"].shape == (1_250_000,)
