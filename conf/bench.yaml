@@ -14,7 +14,7 @@ bench:
 
 hydra:
   run:
-    dir: outputs/bench/${name}_seed${seed}_${now:%Y%m%d-%H%M%S}
+    dir: outputs/bench/${name}_seed${seed}_${now:%Y%m%d-%H%M%S-%f}
   sweep:
     dir: multirun/bench/${now:%Y-%m-%d_%H-%M-%S}
     subdir: ${name}${hmrl_suffix:${hydra.job.override_dirname}}_seed${seed}

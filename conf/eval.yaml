@@ -5,7 +5,7 @@ defaults:
 
 hydra:
   run:
-    dir: outputs/eval/${name}_seed${seed}_${now:%Y%m%d-%H%M%S}
+    dir: outputs/eval/${name}_seed${seed}_${now:%Y%m%d-%H%M%S-%f}   # microseconds: two at once stay apart
   sweep:
     dir: multirun/eval/${now:%Y-%m-%d_%H-%M-%S}
     # <variant>_seed<k>/eval_<arena>/: the layout scripts/report.py reads

@@ -145,6 +145,19 @@ def test_hmrl_eval_writes_its_own_folders_in_the_report_layout(tmp_path):
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
         cfg = compose("eval", overrides=["experiment=hmcdm"], return_hydra_config=True)
     assert cfg.hydra.run.dir.startswith("outputs/eval/")
+    import re
+
+    from omegaconf import OmegaConf
+
+    from hmrl.cli import _register_resolvers
+
+    _register_resolvers()
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        dirs = [OmegaConf.to_container(compose("eval", overrides=["experiment=hmcdm"],
+                                               return_hydra_config=True).hydra.run,
+                                       resolve=True)["dir"] for _ in range(2)]
+    # two evaluations started within the same second still get their own default folders
+    assert re.search(r"_\d{8}-\d{6}-\d{6}$", dirs[0]) and dirs[0] != dirs[1]
     bin_dir = Path(sys.executable).parent
     sweep = tmp_path / "sweep"
     out = subprocess.run(
