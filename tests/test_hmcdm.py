@@ -209,6 +209,26 @@ def test_safety_layer_slows_and_turns_away_by_hand():
     assert operator._keep_clear(0.8, 0.1, np.full_like(ranges, 5.0)) == (0.8, 0.1)
 
 
+@pytest.mark.parametrize("budget", [0.25, 1.0])
+def test_the_takeover_budget_caps_the_share_of_steps_in_control(budget):
+    """An operator who would drive every step (bouts back to back, no delay) is held to its
+    share; the state (counts) survives a state_dict round trip."""
+    cfg = SimulatedOperatorConfig(map="true", bout_probability=1.0, bout_steps=(50, 50),
+                                  reaction_steps=0, command_noise=0.0, takeover_budget=budget)
+    operator = SimulatedOperator(cfg, seed=0)
+    env = hmcdm_env(make_arena(half=6.0), operator, n=3)
+    out = env.rollout(40, ConstantPolicy((0.0, 0.0)), break_when_any_done=False)
+    share = float(out["next", "hmcdm", "human_active"].float().mean())
+    if budget < 1.0:
+        assert budget - 0.05 < share <= budget
+    else:
+        assert share > 0.95
+    copy = SimulatedOperator(cfg, seed=0)
+    copy.bind(env.base_env)
+    copy.load_state_dict(operator.state_dict())
+    assert copy._budget.tolist() == operator._budget.tolist()
+
+
 def test_bouts_start_with_a_perception_delay_and_full_time_drives_always():
     arena = make_arena(half=6.0)
     cfg = SimulatedOperatorConfig(map="true", bout_probability=1.0, bout_steps=(5, 5),

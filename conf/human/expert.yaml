@@ -23,3 +23,4 @@ simulated:
   ltp_error_rate: 0.0
   ltp_when: always         # always: looks whenever LTPs are shown | stalled: only while LTPs may drive
   ltp_margin: 0.0          # m: overrides a driving LTP only when the best shown one is this much nearer (cost-to-go)
+  takeover_budget: 1.0     # largest share of robot-steps in control (1: no limit)

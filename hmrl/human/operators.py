@@ -106,7 +106,9 @@ class SimulatedOperatorConfig:
     who steps in when the robot is stuck and leaves a robot that makes progress alone).
     ``ltp_margin`` (m): while an LTP drives, press only when its cost-to-go exceeds the best
     shown one's by more than this (0: whenever they differ): a person who accepts the
-    system's target unless it is clearly worse.
+    system's target unless it is clearly worse. ``takeover_budget``: the largest share of
+    robot-steps (counted from ``bind``, over all robots and episodes) in which the operator
+    may be in control; past it, the robots that would take over wait (1: no limit).
     """
 
     map: str = "true"
@@ -130,6 +132,7 @@ class SimulatedOperatorConfig:
     ltp_error_rate: float = 0.0
     ltp_when: str = "always"
     ltp_margin: float = 0.0
+    takeover_budget: float = 1.0
 
     def __post_init__(self) -> None:
         if self.map not in ("true", "sensor"):
@@ -140,6 +143,8 @@ class SimulatedOperatorConfig:
             raise ValueError(f"compensation must be 'none' or 'full', got {self.compensation!r}")
         if self.ltp_decision_every < 1:
             raise ValueError("ltp_decision_every must be >= 1 step")
+        if not 0.0 <= self.takeover_budget <= 1.0:
+            raise ValueError(f"takeover_budget must be in [0, 1], got {self.takeover_budget}")
         if self.ltp_margin < 0:
             raise ValueError(f"ltp_margin must be >= 0 m, got {self.ltp_margin}")
         for name in ("bout_probability", "alert_response", "ltp_error_rate"):
@@ -186,6 +191,7 @@ class SimulatedOperator:
         self._queue = np.zeros((n, self.config.reaction_steps + 1, 2))
         self._since_plan = np.zeros(n, dtype=np.int64)
         self._stale = np.zeros(n, dtype=bool)
+        self._budget = np.zeros(2, dtype=np.int64)  # robot-steps seen, robot-steps in control
 
     def reset(self, robots: np.ndarray) -> None:
         """New episodes: forget the plan (made when the operator first engages) and, for the
@@ -200,7 +206,7 @@ class SimulatedOperator:
         self._queue[robots] = 0.0
 
     _STATE = ("_fields", "_true_fields", "_grids", "_hits", "_bout", "_elapsed", "_queue",
-              "_since_plan", "_stale")
+              "_since_plan", "_stale", "_budget")
 
     def state_dict(self) -> dict:
         """RNG and per-robot state (plans, maps seen, bouts, reaction queue), for checkpoints;
@@ -376,6 +382,11 @@ class SimulatedOperator:
         decided += self.rng.normal(0.0, cfg.command_noise, decided.shape)
         # a bout's first reaction_steps are perception only (full time: from the start)
         active = engaged & ((self._elapsed >= cfg.reaction_steps) | self.full_time)
+        if cfg.takeover_budget < 1.0:  # the first robots in line take what the budget allows
+            self._budget[0] += n
+            allowed = max(0, int(cfg.takeover_budget * self._budget[0]) - int(self._budget[1]))
+            active &= np.cumsum(active) <= allowed
+            self._budget[1] += int(active.sum())
         self._elapsed[engaged] += 1
         if not self.full_time:
             self._bout[engaged] -= 1
