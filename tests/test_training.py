@@ -110,6 +110,29 @@ def test_tiny_hmcdm_run_logs_takeover_and_stores_fused_actions(tmp_path):
     takeover = [float(r["takeover_rate"]) for r in rows]
     assert all(0.0 <= t <= 1.0 for t in takeover) and max(takeover) > 0.0
     assert all(float(r["w_m"]) == pytest.approx(0.5) for r in rows)
+    # the run's counters of human steps add up the windows' takeover rates
+    counters = load_checkpoint(tmp_path / "checkpoints" / "last.pt")["counters"]
+    frames = [0, *(int(r["frames"]) for r in rows)]
+    human = sum(t * (b - a) for t, a, b in zip(takeover, frames[:-1], frames[1:], strict=True))
+    assert counters["operator_steps"] == 400 and counters["human_steps"] == round(human) > 0
+
+
+def test_training_costs_are_counted_from_the_env_flags():
+    from tensordict import TensorDict
+
+    from hmrl.training.loop import count_training_costs
+
+    # 2 robots x 3 steps: robot 0 collides at its last step, robot 1 succeeds at step 1;
+    # a collision flag on a step that is not done (never written by the env) is not counted
+    done = torch.tensor([[False, False, True], [True, False, False]])[..., None]
+    collision = torch.tensor([[False, True, True], [False, False, False]])[..., None]
+    data = TensorDict({"next": {"done": done, "info": {"collision": collision}}}, [2, 3])
+    counters = {"collisions": 1, "human_steps": 0, "operator_steps": 0}
+    count_training_costs(counters, data)
+    assert counters == {"collisions": 2, "human_steps": 0, "operator_steps": 0}
+    data["human", "active"] = torch.tensor([[True, True, False], [False, False, True]])[..., None]
+    count_training_costs(counters, data)
+    assert counters == {"collisions": 3, "human_steps": 3, "operator_steps": 6}
 
 
 def test_model_100ep_stops_after_its_episodes(tmp_path):
@@ -302,6 +325,10 @@ def test_evaluation_at_listed_budgets_survives_a_resume_and_collisions_add_up(tm
         before = int(r["episodes"])
         assert int(r["training_collisions"]) == collisions
     assert collisions > 0
+    evals = _evals(tmp_path)  # the learning curve of cost: collisions so far at each budget
+    counted = [int(r["training_collisions"]) for r in evals]
+    assert counted == sorted(counted) and counted[-1] <= collisions
+    assert all(r["human_steps"] == "0" and r["takeover_share"] == "" for r in evals)
 
 
 def test_eval_at_frames_must_increase():

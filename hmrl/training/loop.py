@@ -47,8 +47,12 @@ METRIC_FIELDS = (
 
 #: ``evals.csv``: one row per periodic evaluation (``train_s``: training wall time, evaluations
 #: excluded; ``eval_s``: the evaluations' own time so far)
+#: ``training_collisions``, ``human_steps`` (robot-steps with the human in control) and
+#: ``takeover_share`` (their share of the robot-steps with an operator bound; empty without
+#: one) count the training episodes since the start of the run (a learning curve of cost)
 EVAL_FIELDS = ("frames", "updates", "train_s", "eval_s", "episodes", "success_rate",
-               "collision_rate", "timeout_rate")
+               "collision_rate", "timeout_rate", "training_collisions", "human_steps",
+               "takeover_share")
 
 
 class CsvLog:
@@ -189,9 +193,10 @@ class _Run:
             self.learner.exploration, env.action_spec_unbatched, cfg.algo.init_random_frames))
         tc = cfg.train
         # wall_s: since the start, evaluations included; eval_s: the periodic evaluations'
-        # collisions: training episodes that ended in a collision, since the start
+        # collisions: training episodes that ended in a collision, since the start;
+        # human_steps / operator_steps: robot-steps with the human in control / with one bound
         self.counters = {"frames": 0, "episodes": 0, "wall_s": 0.0, "eval_s": 0.0,
-                         "collisions": 0}
+                         "collisions": 0, "human_steps": 0, "operator_steps": 0}
         self.cadence = {"log": Every(tc.log_every_frames), "eval": Every(tc.eval_every_frames),
                         "eval_time": Every(60 * tc.eval_every_minutes),
                         "eval_at": AtFrames(tuple(tc.eval_at_frames)),
@@ -391,6 +396,7 @@ def _collect_and_learn(run: _Run, collector, log: MetricsLog, evals: CsvLog, bar
         env_time = time.perf_counter() - t_env
         frames = learner.observe(data)
         counters["frames"] += frames
+        count_training_costs(counters, data)
         window.add_episodes(data)
         window.add_human(data)
         t_learn = time.perf_counter()
@@ -433,6 +439,17 @@ def _collect_and_learn(run: _Run, collector, log: MetricsLog, evals: CsvLog, bar
     run.save(collector, log.rows, evals.rows)
 
 
+def count_training_costs(counters: dict, data) -> None:
+    """Add a collected batch's collisions (episodes whose last step has the env's
+    ``collision`` flag), robot-steps with the human in control and robot-steps with an
+    operator bound to the run's ``counters``."""
+    done = data["next", "done"][..., 0]
+    counters["collisions"] += int((data["next", "info", "collision"][..., 0] & done).sum())
+    if ("human", "active") in data.keys(True):
+        counters["human_steps"] += int(data["human", "active"].sum())
+        counters["operator_steps"] += data["human", "active"].numel()
+
+
 def _periodic_eval(run: _Run, evals: CsvLog) -> float:
     """``train.eval_episodes`` deterministic episodes on fixed scenarios (``train.eval_seed``)
     with the current actor (and the run's LTPs, without a human); one row in ``evals.csv``,
@@ -450,7 +467,11 @@ def _periodic_eval(run: _Run, evals: CsvLog) -> float:
     evals.write({"frames": counters["frames"], "updates": run.learner.td3.updates,
                  "train_s": round(train_s, 2), "eval_s": round(counters["eval_s"], 2),
                  "episodes": k, **{f"{o}_rate": summary[f"{o}_rate"]
-                                   for o in ("success", "collision", "timeout")}})
+                                   for o in ("success", "collision", "timeout")},
+                 "training_collisions": counters["collisions"],
+                 "human_steps": counters["human_steps"],
+                 "takeover_share": (round(counters["human_steps"] / counters["operator_steps"], 4)
+                                    if counters["operator_steps"] else "")})
     return summary["success_rate"]
 
 
@@ -552,7 +573,6 @@ class _Window:
 
     def flush(self, counters, td3, sigma: float) -> dict:
         counters["episodes"] += self.episodes
-        counters["collisions"] += self.outcomes["collision"]
         n = max(1, sum(self.outcomes.values()))
 
         def mean(key, reduce=np.mean):
