@@ -74,6 +74,8 @@ def test_every_group_option_composes(group):
         extra = ["human=expert"] if group == "fusion" and option != "none" else []
         if group == "human" and option == "ltp_guide":
             extra = ["ltp=paper"]
+        if group == "algo" and option == "pvp":
+            extra = ["fusion=takeover", "human=expert"]
         if group == "human" and option == "replay":
             extra = ["human.replay_file=session.jsonl"]
         compose_run(f"{group}={option}", *extra)

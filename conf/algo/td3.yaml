@@ -19,3 +19,7 @@ sigma_anneal_frames: 500000
 forced_turn_near_obstacles: false
 forced_turn_distance: 0.6
 forced_turn_probability: 0.15
+objective: td3             # td3 | pvp (the PVP-style baseline, conf/algo/pvp.yaml)
+reward_scale: 1.0          # env reward in the TD targets
+proxy_value: 1.0           # pvp only: Q(s, a_h) -> +1, Q(s, a_m) -> -1 on takeovers
+human_batch_share: 0.5     # pvp only: share of each batch from the human buffer

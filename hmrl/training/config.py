@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 from hmrl.config import check_positive
@@ -40,6 +41,10 @@ class AlgoConfig:
     ``tau``: the text says 0.005, Table 1 says 0.05 (see docs/design-choices.md).
     Exploration: Gaussian noise on the actor-space action, std annealed linearly from
     ``sigma_init`` to ``sigma_end`` over ``sigma_anneal_frames`` env frames.
+    ``objective``: ``td3`` (the paper's) or ``pvp`` (the PVP-style baseline of
+    :mod:`hmrl.training.pvp`: ``proxy_value`` labels on the human's takeovers, a separate
+    human buffer supplying ``human_batch_share`` of each batch). ``reward_scale`` multiplies
+    the env reward in the TD targets (PVP: 0, reward-free).
     """
 
     gamma: float = 0.99
@@ -62,8 +67,21 @@ class AlgoConfig:
     forced_turn_near_obstacles: bool = False
     forced_turn_distance: float = 0.6
     forced_turn_probability: float = 0.15
+    objective: str = "td3"
+    reward_scale: float = 1.0
+    proxy_value: float = 1.0
+    human_batch_share: float = 0.5
 
     def __post_init__(self) -> None:
+        if self.objective not in ("td3", "pvp"):
+            raise ValueError(f"algo.objective must be td3 or pvp, got {self.objective!r}")
+        if not (math.isfinite(self.reward_scale) and self.reward_scale >= 0):
+            raise ValueError(f"algo.reward_scale must be a finite number >= 0, "
+                             f"got {self.reward_scale}")
+        if not 0 < self.human_batch_share < 1:
+            raise ValueError(f"algo.human_batch_share must be in (0, 1), "
+                             f"got {self.human_batch_share}")
+        check_positive("algo", self, ("proxy_value",))
         check_positive("algo", self, ("lr_actor", "lr_critic", "policy_delay", "batch_size",
                                  "utd_ratio", "buffer_size", "sigma_anneal_frames", "tau"))
         if not 0 < self.gamma < 1:
@@ -213,6 +231,10 @@ class RunConfig:
         guided = self.human.operator == "simulated" and self.human.simulated.ltp_guidance
         if guided and not self.ltp.enabled:
             raise ValueError("human.simulated.ltp_guidance needs local target points (ltp=paper)")
+        if self.algo.objective == "pvp" and (self.human.operator == "none"
+                                             or self.fusion.mode == "none"):
+            raise ValueError("algo.objective=pvp learns from the human's takeovers: it needs "
+                             "an operator and a fusion (experiment=pvp)")
         if self.fusion.mode != "none" and self.human.operator == "none":
             raise ValueError(f"fusion.mode={self.fusion.mode!r} needs a human operator "
                              "(human=expert, novice, ...)")

@@ -22,6 +22,7 @@ __all__ = ["STORED_KEYS", "Learner"]
 #: What the buffer keeps: the TD3 transition and, when a human took part, a_m, a_h, the
 #: human's flag and w_m ("action" is always what the env executed).
 STORED_KEYS = (*REPLAY_KEYS, *HMCDM_KEYS)
+HUMAN_ACTIVE = ("human", "active")
 
 
 class Learner:
@@ -30,7 +31,9 @@ class Learner:
 
     :meth:`observe` stores a batch and advances the schedules; :meth:`owed` says how many
     updates ``utd_ratio`` allows now; :meth:`update` runs one. ``state_dict()`` has everything
-    but the buffer's content.
+    but the buffers' content. With ``algo.objective="pvp"`` the transitions with the human in
+    control also go into ``human_buffer``, which supplies ``algo.human_batch_share`` of each
+    batch once it holds any (:mod:`hmrl.training.pvp`).
     """
 
     def __init__(self, action_spec, state_dim: int, model: ModelConfig, algo: AlgoConfig,
@@ -41,7 +44,14 @@ class Learner:
         self.td3: TD3 = make_td3(action_spec, model, algo, state_dim=state_dim)
         self.exploration, self.noise = make_exploration_policy(self.td3.actor, action_spec,
                                                                algo)
-        self.buffer = make_replay_buffer(algo, scratch_dir=scratch_dir)
+        self.human_buffer = None
+        if algo.objective == "pvp":  # two buffers sampled in parts: sizes given per call
+            self.buffer = make_replay_buffer(algo, scratch_dir=scratch_dir, sized=False)
+            self.human_buffer = make_replay_buffer(
+                algo, scratch_dir=None if scratch_dir is None else f"{scratch_dir}_human",
+                sized=False)
+        else:
+            self.buffer = make_replay_buffer(algo, scratch_dir=scratch_dir)
         self.weight = weight
         self.frames = 0
         self._debt = 0.0
@@ -53,7 +63,16 @@ class Learner:
     def observe(self, data: TensorDictBase) -> int:
         """Store the batch (its executed actions) and advance noise and w_m; returns frames."""
         frames = data.numel()
-        self.buffer.extend(data.reshape(-1).select(*STORED_KEYS, strict=False))
+        rows = data.reshape(-1).select(*STORED_KEYS, strict=False)
+        self.buffer.extend(rows)
+        if self.human_buffer is not None:
+            if HUMAN_ACTIVE not in rows.keys(True):
+                raise KeyError("algo.objective=pvp learns from the human's takeovers, but the "
+                               "collected data has no ('human', 'active'): train with an "
+                               "operator (e.g. experiment=pvp)")
+            taken_over = rows[rows.get(HUMAN_ACTIVE)[:, 0]]
+            if taken_over.numel():
+                self.human_buffer.extend(taken_over)
         self.frames += frames
         self.noise.step(frames)
         if self.weight is not None:
@@ -77,8 +96,19 @@ class Learner:
         """One TD3 update on a uniform batch (the actor every ``policy_delay``-th, once
         ``actor_freeze_frames`` have passed)."""
         self._debt = max(0.0, self._debt - 1)
-        return td3_update(self.td3, self.buffer.sample(), self.algo.policy_delay,
+        return td3_update(self.td3, self.sample(), self.algo.policy_delay,
                           update_actor=self.frames >= self.actor_freeze_frames)
+
+    def sample(self) -> TensorDictBase:
+        """A uniform batch of ``algo.batch_size`` transitions; with a non-empty human buffer,
+        ``human_batch_share`` of them drawn from it."""
+        size = self.algo.batch_size
+        if self.human_buffer is None:
+            return self.buffer.sample()
+        if not len(self.human_buffer):
+            return self.buffer.sample(size)
+        human = min(size - 1, max(1, round(size * self.algo.human_batch_share)))
+        return torch.cat([self.buffer.sample(size - human), self.human_buffer.sample(human)])
 
     def state_dict(self) -> dict:
         return {"td3": self.td3.state_dict(), "noise": self.noise.state_dict(),

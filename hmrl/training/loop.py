@@ -41,7 +41,7 @@ METRIC_FIELDS = (
     "frames", "updates", "episodes", "wall_s", "episode_return", "success_rate",
     "collision_rate", "timeout_rate", "q_mean", "q_max", "loss_qvalue", "loss_actor", "sigma",
     "env_frames_per_s", "updates_per_s", "eval_success_rate", "takeover_rate", "human_effort",
-    "w_m", "training_collisions",
+    "w_m", "training_collisions", "loss_proxy",
 )
 
 
@@ -221,6 +221,8 @@ class _Run:
             partial = run_dir / f"{dump}.partial"  # complete dumps only under their name
             shutil.rmtree(partial, ignore_errors=True)
             dump_buffer(self.learner.buffer, partial)
+            if self.learner.human_buffer is not None:  # algo.objective=pvp
+                dump_buffer(self.learner.human_buffer, partial / "human")
             shutil.rmtree(run_dir / dump, ignore_errors=True)
             partial.rename(run_dir / dump)
         save_checkpoint(run_dir / CHECKPOINT, {
@@ -257,10 +259,14 @@ class _Run:
         if dump and (self.run_dir / dump).exists():
             try:
                 load_buffer(self.learner.buffer, self.run_dir / dump)
+                if self.learner.human_buffer is not None:
+                    load_buffer(self.learner.human_buffer, self.run_dir / dump / "human")
             except Exception as err:  # a damaged dump: start the buffer afresh, say so
                 import warnings
 
                 self.learner.buffer.empty()
+                if self.learner.human_buffer is not None:
+                    self.learner.human_buffer.empty()
                 warnings.warn(f"{self.run_dir / dump}: replay buffer dump unreadable ({err}); "
                               "resuming with an empty buffer, refilled before learning",
                               stacklevel=2)
@@ -588,6 +594,7 @@ class _Window:
             "timeout_rate": self.outcomes["timeout"] / n,
             "q_mean": mean("q_mean"), "q_max": mean("q_max", np.max),
             "loss_qvalue": mean("loss_qvalue"), "loss_actor": mean("loss_actor"),
+            "loss_proxy": mean("loss_proxy"),
             "sigma": sigma,
             "env_frames_per_s": self.frames / self.env_time if self.env_time else float("nan"),
             "updates_per_s": self.updates / self.learn_time if self.learn_time else float("nan"),

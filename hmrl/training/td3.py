@@ -60,9 +60,11 @@ class TwinCriticTD3Loss(TD3Loss):
     ``vmap``), no per-call parameter swapping for the online actor (its parameters are the
     module's own), no TensorDict round trips, and the actor loss evaluates Q1 only (the
     parent evaluates both and uses the first). ``scripts/bench_learner.py`` measures it.
+    ``reward_scale`` multiplies the env reward in the TD targets (1: TD3 as in the paper).
     """
 
-    def __init__(self, actor_network, qvalue_network, **kwargs) -> None:
+    def __init__(self, actor_network, qvalue_network, reward_scale: float = 1.0,
+                 **kwargs) -> None:
         if not isinstance(getattr(qvalue_network, "module", None), TFCCritic):
             raise TypeError("TwinCriticTD3Loss needs the TFC/CFC critic (hmrl.models."
                             "make_critic); use torchrl's TD3Loss for other critics")
@@ -70,6 +72,7 @@ class TwinCriticTD3Loss(TD3Loss):
         if self.reduction != "mean":
             raise ValueError(f"TwinCriticTD3Loss reduces by the mean, got {self.reduction!r}")
         self._frozen = qvalue_network.module.mode == "reference_frozen"
+        self.reward_scale = float(reward_scale)
 
     def _flat(self, name: str) -> dict[str, torch.Tensor]:
         """``{"fc_state.weight": tensor, ...}`` of one parameter set, built once: the tensors
@@ -102,7 +105,7 @@ class TwinCriticTD3Loss(TD3Loss):
             next_q = tfc_q_value(next_state, next_action,
                                  self._flat("target_qvalue_network_params"),
                                  self._frozen).squeeze(-1).min(0).values
-            reward = tensordict.get(("next", keys.reward)).squeeze(-1)
+            reward = self.reward_scale * tensordict.get(("next", keys.reward)).squeeze(-1)
             alive = ~tensordict.get(("next", keys.terminated)).squeeze(-1)
             target = reward + self.value_estimator.gamma * alive * next_q
         current = tfc_q_value(state, action, self._flat("qvalue_network_params"),
@@ -151,12 +154,20 @@ class TD3:
 
 def make_td3(action_spec: TensorSpec, model: ModelConfig, algo: AlgoConfig,
              state_dim: int = 24) -> TD3:
-    """Actor, twin TFC/CFC critics (with targets), TD3Loss, SoftUpdate and two Adams."""
+    """Actor, twin TFC/CFC critics (with targets), TD3Loss, SoftUpdate and two Adams;
+    ``algo.objective="pvp"``: the critic loss of :mod:`hmrl.training.pvp`."""
     actor = make_actor(action_spec, state_dim, model.actor_widths)
     critic = make_critic(state_dim, action_spec.shape[-1], model.critic_widths,
                          model.critic_mode)
-    loss = TwinCriticTD3Loss(
+    if algo.objective == "pvp":
+        from hmrl.training.pvp import ProxyValueTD3Loss
+
+        loss_class, extra = ProxyValueTD3Loss, {"proxy_value": algo.proxy_value}
+    else:
+        loss_class, extra = TwinCriticTD3Loss, {}
+    loss = loss_class(
         actor, critic, action_spec=action_spec, num_qvalue_nets=2,
+        reward_scale=algo.reward_scale, **extra,
         policy_noise=algo.policy_noise, noise_clip=algo.noise_clip,
         loss_function=algo.loss_function, delay_actor=True, delay_qvalue=True,
     )
@@ -188,6 +199,8 @@ def td3_update(td3: TD3, batch: TensorDictBase, policy_delay: int = 2,
     pred = meta["pred_value"].detach()
     metrics = {"loss_qvalue": float(q_loss.detach()), "q_mean": float(pred.mean()),
                "q_max": float(pred.max())}
+    if "loss_proxy" in meta:  # the PVP objective: its two parts
+        metrics["loss_proxy"] = float(meta["loss_proxy"])
     if td3.updates % policy_delay == 0:
         if update_actor:
             actor_loss, _ = td3.loss.actor_loss(batch)
@@ -216,17 +229,18 @@ def make_exploration_policy(actor: torch.nn.Module, action_spec: TensorSpec,
     return TensorDictSequential(*modules), noise
 
 
-def make_replay_buffer(algo: AlgoConfig, scratch_dir: str | None = None
-                       ) -> TensorDictReplayBuffer:
+def make_replay_buffer(algo: AlgoConfig, scratch_dir: str | None = None,
+                       sized: bool = True) -> TensorDictReplayBuffer:
     """Uniform replay; memmap storage (on disk) or in-RAM tensors. Extend it with
-    ``data.select(*REPLAY_KEYS)`` so that only what TD3 trains on is kept."""
+    ``data.select(*REPLAY_KEYS)`` so that only what TD3 trains on is kept. ``sized``:
+    ``sample()`` draws ``algo.batch_size`` rows (False: each ``sample(n)`` gives its size)."""
     if algo.buffer_storage == "memmap":
         # existsok: a resumed run reuses its scratch files (they are refilled, or loaded)
         storage = LazyMemmapStorage(algo.buffer_size, scratch_dir=scratch_dir, existsok=True)
     else:
         storage = LazyTensorStorage(algo.buffer_size)
     return TensorDictReplayBuffer(storage=storage, sampler=RandomSampler(),
-                                  batch_size=algo.batch_size)
+                                  batch_size=algo.batch_size if sized else None)
 
 
 def dump_buffer(buffer: TensorDictReplayBuffer, path: str | Path) -> None:
