@@ -56,9 +56,10 @@ def _folders(value: Folders) -> list[Path]:
     return folders
 
 
-def _seed_curves(ax, label: str, curves: list[tuple[list, list]]) -> None:
+def _seed_curves(ax, label: str, curves: list[tuple[list, list]], band: str = "minmax"
+                 ) -> None:
     """One line per label: the curve itself, or the mean over seeds on the x values all seeds
-    share, with the min-max band."""
+    share, with the min-max band (``band="t95"``: the 95 % Student-t interval over seeds)."""
     if len(curves) == 1:
         ax.plot(*curves[0], label=label)
         return
@@ -68,9 +69,14 @@ def _seed_curves(ax, label: str, curves: list[tuple[list, list]]) -> None:
     ys = [[dict(zip(x, y, strict=True))[c] for c in common] for x, y in curves]
     columns = list(zip(*ys, strict=True))
     mean = [sum(col) / len(col) for col in columns]
-    (line,) = ax.plot(common, mean, label=f"{label} ({len(curves)} seeds)")
-    ax.fill_between(common, [min(c) for c in columns], [max(c) for c in columns],
-                    color=line.get_color(), alpha=0.2, linewidth=0)
+    (line,) = ax.plot(common, mean, marker=".", label=f"{label} ({len(curves)} seeds)")
+    if band == "t95":
+        from hmrl.reporting import mean_ci
+
+        lows, highs = zip(*(mean_ci(list(c))[1:] for c in columns), strict=True)
+    else:
+        lows, highs = [min(c) for c in columns], [max(c) for c in columns]
+    ax.fill_between(common, lows, highs, color=line.get_color(), alpha=0.2, linewidth=0)
 
 
 def training_curves(runs: dict[str, Folders], out: str | Path) -> tuple[Path, Path]:
@@ -93,17 +99,27 @@ def training_curves(runs: dict[str, Folders], out: str | Path) -> tuple[Path, Pa
 def learning_curves(runs: dict[str, Folders], out: str | Path, x: str = "frames",
                     target: float | None = None) -> tuple[Path, Path]:
     """Success of the periodic evaluations (``evals.csv``) against env frames (the mean over
-    seeds on the frames they share, with the min-max band) or against minutes of training
-    time (``x="minutes"``: one line per seed, their evaluation times differ); ``target``
-    draws a horizontal line (e.g. 0.9)."""
+    seeds on the frames they share, with the 95 % t-interval over seeds; beside it, when the
+    logs have them, the training collisions so far) or against minutes of training time
+    (``x="minutes"``: one line per seed, their evaluation times differ); ``target`` draws a
+    horizontal line (e.g. 0.9)."""
     if x not in ("frames", "minutes"):
         raise ValueError(f"learning_curves: x must be 'frames' or 'minutes', got {x!r}")
-    fig, ax = plt.subplots(figsize=(7, 4))
-    for label, paths in runs.items():
-        logs = [read_csv(p / "evals.csv" if p.is_dir() else p) for p in _folders(paths)]
+    logs_of = {label: [read_csv(p / "evals.csv" if p.is_dir() else p) for p in _folders(paths)]
+               for label, paths in runs.items()}
+    costs = x == "frames" and all(isinstance(r.get("training_collisions"), int)
+                                  for logs in logs_of.values() for rows in logs for r in rows)
+    fig, axes = plt.subplots(1, 2 if costs else 1, figsize=(12 if costs else 7, 4))
+    ax = axes[0] if costs else axes
+    for label, logs in logs_of.items():
         if x == "frames":
             _seed_curves(ax, label, [([r["frames"] for r in rows],
-                                      [r["success_rate"] for r in rows]) for rows in logs])
+                                      [r["success_rate"] for r in rows]) for rows in logs],
+                         band="t95")
+            if costs:
+                _seed_curves(axes[1], label, [([r["frames"] for r in rows],
+                                               [r["training_collisions"] for r in rows])
+                                              for rows in logs], band="t95")
             continue
         color = None
         for k, rows in enumerate(logs):
@@ -119,8 +135,14 @@ def learning_curves(runs: dict[str, Folders], out: str | Path, x: str = "frames"
     ax.set_ylabel("evaluation success rate")
     ax.set_ylim(0, 1.02)
     ax.set_title("success of the periodic evaluations" +
-                 (" (mean over seeds, band: min-max)" if x == "frames" else " (one line per seed)"))
+                 (" (mean, 95 % t-interval over seeds)" if x == "frames"
+                  else " (one line per seed)"))
     ax.legend()
+    if costs:
+        axes[1].set_xlabel("env frames")
+        axes[1].xaxis.set_major_formatter(_THOUSANDS)
+        axes[1].set_ylabel("training episodes ended in a collision")
+        axes[1].set_title("training collisions so far")
     return _save(fig, out)
 
 

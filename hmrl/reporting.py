@@ -415,6 +415,62 @@ def training_table(results: str | Path, labels: list[str] | None = None) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _fmt_ci(values: list[float], scale: float = 1.0, digits: int = 0) -> str:
+    if not values:
+        return ""
+    mean, lo, hi = (scale * v for v in mean_ci(values))
+    if len(values) == 1:
+        return f"{mean:.{digits}f}"
+    return f"{mean:.{digits}f} [{lo:.{digits}f}, {hi:.{digits}f}]"
+
+
+def curve_table(results: str | Path, labels: list[str] | None = None,
+                threshold: float = 0.8) -> str:
+    """Markdown table of the learning curves under ``results`` (``<label>_seed<k>/evals.csv``
+    of ``hmrl-train``): per label and evaluation budget (env frames) the success (mean over
+    seeds, 95 % t-interval), the training collisions and the takeover share so far; then the
+    env frames and human steps at each seed's first evaluation with success >= ``threshold``
+    (mean over the seeds reaching it, and how many did)."""
+    curves: dict[str, list[list[dict]]] = {}
+    for folder in sorted(Path(results).iterdir()):
+        match = _SEED.match(folder.name)
+        if not match or not (folder / "evals.csv").exists() or \
+                (labels and match["label"] not in labels):
+            continue
+        rows = read_csv(folder / "evals.csv")
+        if rows:
+            curves.setdefault(match["label"], []).append(rows)
+    if not curves:
+        raise ValueError(f"no evals.csv under {results}/<label>_seed<k>/"
+                         + (f" for {labels}" if labels else ""))
+    order = labels or sorted(curves)
+    lines = [f"| run | seeds | env frames | success % | training collisions so far | "
+             f"takeover % so far | to {100 * threshold:.0f} %: frames | human steps |",
+             "|---|---|---|---|---|---|---|---|"]
+    for label in (lb for lb in order if lb in curves):
+        runs = curves[label]
+        budgets = sorted(set.intersection(*({r["frames"] for r in rows} for rows in runs)))
+        reached = [next((r for r in rows if r["success_rate"] >= threshold), None)
+                   for rows in runs]
+        hit = [r for r in reached if r is not None]
+        frames_to = (f"{statistics.fmean(r['frames'] for r in hit):,.0f} ({len(hit)} of "
+                     f"{len(runs)})" if hit else f"never (0 of {len(runs)})")
+        human = [r["human_steps"] for r in hit if isinstance(r.get("human_steps"), int)]
+        human_to = f"{statistics.fmean(human):,.0f}" if human and any(human) else ""
+        for i, frames in enumerate(budgets):
+            at = [next(r for r in rows if r["frames"] == frames) for rows in runs]
+            take = [r["takeover_share"] for r in at
+                    if isinstance(r.get("takeover_share"), (int, float))]
+            collisions = [r["training_collisions"] for r in at
+                          if isinstance(r.get("training_collisions"), (int, float))]
+            lines.append(
+                f"| {label if i == 0 else ''} | {len(runs) if i == 0 else ''} | {frames:,} | "
+                f"{_fmt_ci([r['success_rate'] for r in at], 100)} | {_fmt_ci(collisions)} | "
+                f"{_fmt_ci(take, 100)} | {frames_to if i == 0 else ''} | "
+                f"{human_to if i == 0 else ''} |")
+    return "\n".join(lines) + "\n"
+
+
 def write_between_markers(path: str | Path, text: str, name: str = "report") -> None:
     """Replace what lies between ``<!-- name:start -->`` and ``<!-- name:end -->`` in a file
     (appending both markers when they are missing)."""

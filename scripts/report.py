@@ -9,6 +9,8 @@ With ``--write`` the table replaces the block between ``<!-- report:start -->`` 
 ``--paired A:B ...`` adds, per arena, a paired comparison of labels A and B on the same
 evaluation episodes (pooled over their common seeds, exact sign test). ``--training`` prints
 the training runs' table instead (frames, updates, episodes, wall time, takeover);
+``--curves`` the learning curves' table (``evals.csv`` of the training runs: success,
+training collisions and takeover at each evaluation budget, frames and human steps to 80 %);
 ``--suite`` the benchmark suite's columns (docs/benchmark.md).
 
 Run: ``python scripts/report.py [--results docs/results] [--arena standard trap_field]
@@ -24,6 +26,7 @@ import sys
 def main(argv: list[str] | None = None) -> int:
     from hmrl.reporting import (
         aggregate,
+        curve_table,
         load_evaluations,
         markdown_table,
         pair_labels,
@@ -52,7 +55,19 @@ def main(argv: list[str] | None = None) -> int:
                         help="the benchmark suite's table (times trapped, circling, SPL, ...)")
     parser.add_argument("--training", action="store_true",
                         help="the table of training runs (metrics.csv, summary) instead")
+    parser.add_argument("--curves", action="store_true",
+                        help="the learning curves of the training runs (evals.csv)")
     args = parser.parse_args(argv)
+    if args.curves:
+        try:
+            table = curve_table(args.results, args.label)
+        except ValueError as err:
+            print(f"report: {err}", file=sys.stderr)
+            return 1
+        print(table)
+        if args.write:
+            write_between_markers(args.write, table, args.block)
+        return 0
     if args.training:
         table = training_table(args.results, args.label)
         print(table)

@@ -258,11 +258,35 @@ def test_learning_curves_from_evals_csv_by_frames_and_by_minutes(tmp_path):
         run.mkdir()
         with open(run / "evals.csv", "w", newline="") as f:
             w = csv.writer(f)
-            w.writerow(["frames", "train_s", "success_rate"])
-            w.writerows([[1000 * (k + 1), 60.0 * k + seed, r] for k, r in enumerate(rates)])
+            w.writerow(["frames", "train_s", "success_rate", "training_collisions"])
+            w.writerows([[1000 * (k + 1), 60.0 * k + seed, r, 5 * k + seed]
+                         for k, r in enumerate(rates)])
     folders = {"fast": sorted(tmp_path.glob("fast_seed*"))}
     for x in ("frames", "minutes"):
         png, svg = learning_curves(folders, tmp_path / f"curves_{x}", x=x, target=0.9)
         assert png.stat().st_size > 0 and svg.exists()
     with pytest.raises(ValueError, match="frames' or 'minutes"):
         learning_curves(folders, tmp_path / "bad", x="hours")
+
+
+def test_curve_table_gives_success_costs_and_what_reaching_80_percent_took(tmp_path):
+    from hmrl.reporting import curve_table
+
+    fields = ["frames", "success_rate", "training_collisions", "human_steps", "takeover_share"]
+    logs = {"hm_seed0": [[10000, 0.5, 10, 2000, 0.2], [30000, 0.85, 20, 3000, 0.1]],
+            "hm_seed1": [[10000, 0.7, 14, 2500, 0.25], [30000, 0.9, 30, 5000, 0.15]],
+            "basic_seed0": [[10000, 0.2, 40, 0, ""], [30000, 0.6, 90, 0, ""]]}
+    for name, rows in logs.items():
+        (tmp_path / name).mkdir()
+        with open(tmp_path / name / "evals.csv", "w", newline="") as f:
+            csv.writer(f).writerows([fields, *rows])
+    table = curve_table(tmp_path, ["basic", "hm"])
+    lines = table.splitlines()
+    assert lines[2] == "| basic | 1 | 10,000 | 20 | 40 |  | never (0 of 1) |  |"
+    assert lines[3] == "|  |  | 30,000 | 60 | 90 |  |  |  |"
+    # hm: mean over 2 seeds with the t-interval (t = 12.71, sd 14.14 / sqrt 2 -> +-127)
+    assert lines[4].startswith("| hm | 2 | 10,000 | 60 [-67, 187] | 12 [-13, 37] | 22 [")
+    assert lines[4].endswith("| 30,000 (2 of 2) | 4,000 |")  # both at 30k, 3000 and 5000
+    assert lines[5].startswith("|  |  | 30,000 | 88 [")
+    with pytest.raises(ValueError, match="no evals.csv"):
+        curve_table(tmp_path, ["pvp"])
