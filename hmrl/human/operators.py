@@ -109,6 +109,12 @@ class SimulatedOperatorConfig:
     system's target unless it is clearly worse. ``takeover_budget``: the largest share of
     robot-steps (counted from ``bind``, over all robots and episodes) in which the operator
     may be in control; past it, the robots that would take over wait (1: no limit).
+    ``doubt_quantile`` > 0: a bout also starts when the policy is unsure, i.e. when the
+    ``("policy", "doubt")`` the behaviour policy writes (:mod:`hmrl.training.doubt`,
+    ``doubt_signal``: the twin critics' ``disagreement`` or a ``low_q``) exceeds that
+    quantile of the last ``doubt_window`` robot-steps' doubts (a threshold that follows the
+    critics as they learn, as Thrifty-DAgger sets its thresholds from recent data), once
+    ``doubt_warmup`` doubts have been seen (0: off).
     """
 
     map: str = "true"
@@ -133,8 +139,21 @@ class SimulatedOperatorConfig:
     ltp_when: str = "always"
     ltp_margin: float = 0.0
     takeover_budget: float = 1.0
+    doubt_quantile: float = 0.0
+    doubt_signal: str = "disagreement"
+    doubt_window: int = 5000
+    doubt_warmup: int = 1000
 
     def __post_init__(self) -> None:
+        if not 0.0 <= self.doubt_quantile < 1.0:
+            raise ValueError(f"doubt_quantile must be in [0, 1) (0: off), "
+                             f"got {self.doubt_quantile}")
+        if self.doubt_signal not in ("disagreement", "low_q"):
+            raise ValueError(f"doubt_signal must be disagreement or low_q, "
+                             f"got {self.doubt_signal!r}")
+        if not 1 <= self.doubt_warmup <= self.doubt_window:
+            raise ValueError("doubt_warmup and doubt_window must satisfy 1 <= doubt_warmup <= "
+                             f"doubt_window, got {self.doubt_warmup}, {self.doubt_window}")
         if self.map not in ("true", "sensor"):
             raise ValueError(f"operator map must be 'true' or 'sensor', got {self.map!r}")
         if self.ltp_when not in ("always", "stalled"):
@@ -192,6 +211,8 @@ class SimulatedOperator:
         self._since_plan = np.zeros(n, dtype=np.int64)
         self._stale = np.zeros(n, dtype=bool)
         self._budget = np.zeros(2, dtype=np.int64)  # robot-steps seen, robot-steps in control
+        self._doubts = np.zeros(self.config.doubt_window)  # recent doubts (a ring)
+        self._doubts_seen = np.zeros((), dtype=np.int64)
 
     def reset(self, robots: np.ndarray) -> None:
         """New episodes: forget the plan (made when the operator first engages) and, for the
@@ -206,7 +227,7 @@ class SimulatedOperator:
         self._queue[robots] = 0.0
 
     _STATE = ("_fields", "_true_fields", "_grids", "_hits", "_bout", "_elapsed", "_queue",
-              "_since_plan", "_stale", "_budget")
+              "_since_plan", "_stale", "_budget", "_doubts", "_doubts_seen")
 
     def state_dict(self) -> dict:
         """RNG and per-robot state (plans, maps seen, bouts, reaction queue), for checkpoints;
@@ -358,7 +379,8 @@ class SimulatedOperator:
             self._bout[:] = np.maximum(self._bout, 1)
         else:
             start = (self._bout == 0) & ((self.rng.random(n) < cfg.bout_probability)
-                                         | (alert & (self.rng.random(n) < cfg.alert_response)))
+                                         | (alert & (self.rng.random(n) < cfg.alert_response))
+                                         | self._doubted(tensordict, n))
             self._bout[start] = cfg.reaction_steps + self.rng.integers(
                 cfg.bout_steps[0], cfg.bout_steps[1] + 1, int(start.sum()))
             self._elapsed[start] = 0
@@ -406,6 +428,26 @@ class SimulatedOperator:
         if cfg.ltp_guidance and ("ltp", "candidates") in tensordict.keys(True):
             choice = self._choose_ltp(tensordict)
         return OperatorCommand(action, torch.from_numpy(active), choice)
+
+    def _doubted(self, tensordict, n: int) -> np.ndarray:
+        """Robots whose policy doubt exceeds the ``doubt_quantile`` of the recent doubts
+        (none while fewer than ``doubt_warmup`` were seen, or without the doubt key); this
+        step's doubts then join the recent ones."""
+        cfg = self.config
+        doubt = tensordict.get(("policy", "doubt"), None) if cfg.doubt_quantile > 0 else None
+        if doubt is None:
+            return np.zeros(n, dtype=bool)
+        values = doubt.reshape(n).double().numpy()
+        if not np.isfinite(values).all():
+            raise ValueError("SimulatedOperator: ('policy', 'doubt') holds NaN or inf")
+        seen = int(self._doubts_seen)
+        window = self._doubts[:min(seen, cfg.doubt_window)]
+        doubted = (values > np.quantile(window, cfg.doubt_quantile) if seen >= cfg.doubt_warmup
+                   else np.zeros(n, dtype=bool))
+        slots = (seen + np.arange(n)) % cfg.doubt_window
+        self._doubts[slots] = values
+        self._doubts_seen += n
+        return doubted
 
     # ---------------------------------------------------------------- LTP guidance
     def _choose_ltp(self, tensordict) -> torch.Tensor:

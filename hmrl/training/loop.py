@@ -189,8 +189,18 @@ class _Run:
             what = warm_start(self.learner.td3, load_checkpoint(cfg.train.init_from),
                               cfg.model, cfg.train.init_from)
             print(f"started from {cfg.train.init_from}: {what}")
-        self.policy = self.stack.policy(RandomWarmup(
-            self.learner.exploration, env.action_spec_unbatched, cfg.algo.init_random_frames))
+        machine = RandomWarmup(self.learner.exploration, env.action_spec_unbatched,
+                               cfg.algo.init_random_frames)
+        sim = cfg.human.simulated
+        if cfg.human.operator == "simulated" and sim.doubt_quantile > 0:
+            from tensordict.nn import TensorDictSequential
+
+            from hmrl.training.doubt import CriticDoubt
+
+            # the operator may step in where the critics doubt the proposed action
+            machine = TensorDictSequential(machine, CriticDoubt(self.learner.td3.loss,
+                                                                sim.doubt_signal))
+        self.policy = self.stack.policy(machine)
         tc = cfg.train
         # wall_s: since the start, evaluations included; eval_s: the periodic evaluations'
         # collisions: training episodes that ended in a collision, since the start;
