@@ -317,3 +317,27 @@ def test_policy_and_env_placements_store_the_same_transitions():
     assert on_env["human", "active"].any()
     for key in keys:
         torch.testing.assert_close(in_policy[key], on_env[key], msg=str(key))
+
+
+def test_an_attention_lapse_holds_the_stick_where_it_was():
+    arena = make_arena(cylinders=[(1.0, 0.5, 0.3)], half=6.0)
+
+    def commands(**lapses):
+        cfg = SimulatedOperatorConfig(map="true", reaction_steps=0, command_noise=0.0, **lapses)
+        operator = SimulatedOperator(cfg, seed=0, full_time=True)
+        out = hmcdm_env(arena, operator, n=1).rollout(12, ConstantPolicy((0.0, 0.0)),
+                                                      break_when_any_done=False)
+        return out["next", "hmcdm", "human_action"][0], operator
+
+    steering, _ = commands()
+    assert float((steering[1:] - steering[:-1]).abs().max()) > 0.05  # it steers round
+    # lapses back to back from the first step: the stick never leaves rest (v = 0, omega = 0)
+    held, operator = commands(lapse_probability=1.0, lapse_steps=(3, 3))
+    torch.testing.assert_close(held, torch.tensor([[-1.0, 0.0]]).expand(12, 2))
+    assert "_lapse" in operator.state_dict()
+    # occasional lapses: some steps repeat the step before exactly, not all
+    some, _ = commands(lapse_probability=0.3, lapse_steps=(2, 2))
+    repeats = (some[1:] == some[:-1]).all(-1)
+    assert 0 < int(repeats.sum()) < 11
+    with pytest.raises(ValueError, match="lapse_steps"):
+        SimulatedOperatorConfig(lapse_steps=(0, 3))

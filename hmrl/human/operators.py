@@ -109,6 +109,9 @@ class SimulatedOperatorConfig:
     system's target unless it is clearly worse. ``takeover_budget``: the largest share of
     robot-steps (counted from ``bind``, over all robots and episodes) in which the operator
     may be in control; past it, the robots that would take over wait (1: no limit).
+    ``lapse_probability``: per engaged step, the chance that attention lapses for
+    ``lapse_steps`` (low, high) steps, during which the stick stays where it was (the command
+    in force when the lapse began; people glance away, and keep their hand still).
     ``doubt_quantile`` > 0: a bout also starts when the policy is unsure, i.e. when the
     ``("policy", "doubt")`` the behaviour policy writes (:mod:`hmrl.training.doubt`,
     ``doubt_signal``: the twin critics' ``disagreement`` or a ``low_q``) exceeds that
@@ -139,6 +142,8 @@ class SimulatedOperatorConfig:
     ltp_when: str = "always"
     ltp_margin: float = 0.0
     takeover_budget: float = 1.0
+    lapse_probability: float = 0.0
+    lapse_steps: tuple[int, int] = (5, 20)
     doubt_quantile: float = 0.0
     doubt_signal: str = "disagreement"
     doubt_window: int = 5000
@@ -166,7 +171,11 @@ class SimulatedOperatorConfig:
             raise ValueError(f"takeover_budget must be in [0, 1], got {self.takeover_budget}")
         if self.ltp_margin < 0:
             raise ValueError(f"ltp_margin must be >= 0 m, got {self.ltp_margin}")
-        for name in ("bout_probability", "alert_response", "ltp_error_rate"):
+        if not 1 <= self.lapse_steps[0] <= self.lapse_steps[1]:
+            raise ValueError(f"lapse_steps must be (low, high) with 1 <= low <= high, "
+                             f"got {self.lapse_steps}")
+        for name in ("bout_probability", "alert_response", "ltp_error_rate",
+                     "lapse_probability"):
             if not 0 <= getattr(self, name) <= 1:
                 raise ValueError(f"{name} must be in [0, 1]")
         if self.reaction_steps < 0 or self.resolution <= 0 or self.lookahead <= 0:
@@ -211,6 +220,8 @@ class SimulatedOperator:
         self._since_plan = np.zeros(n, dtype=np.int64)
         self._stale = np.zeros(n, dtype=bool)
         self._budget = np.zeros(2, dtype=np.int64)  # robot-steps seen, robot-steps in control
+        self._lapse = np.zeros(n, dtype=np.int64)  # steps left in an attention lapse
+        self._held = np.zeros((n, 2))  # the command the stick is held at during a lapse
         self._doubts = np.zeros(self.config.doubt_window)  # recent doubts (a ring)
         self._doubts_seen = np.zeros((), dtype=np.int64)
 
@@ -225,9 +236,10 @@ class SimulatedOperator:
         self._bout[robots] = 0
         self._elapsed[robots] = 0
         self._queue[robots] = 0.0
+        self._lapse[robots] = 0
 
     _STATE = ("_fields", "_true_fields", "_grids", "_hits", "_bout", "_elapsed", "_queue",
-              "_since_plan", "_stale", "_budget", "_doubts", "_doubts_seen")
+              "_since_plan", "_stale", "_budget", "_doubts", "_doubts_seen", "_lapse", "_held")
 
     def state_dict(self) -> dict:
         """RNG and per-robot state (plans, maps seen, bouts, reaction queue), for checkpoints;
@@ -402,6 +414,14 @@ class SimulatedOperator:
             self._queue[i, -1] = self.target_velocity(i, pose[i], ranges[i])
         decided = self._queue[:, 0].copy()
         decided += self.rng.normal(0.0, cfg.command_noise, decided.shape)
+        if cfg.lapse_probability > 0:  # attention lapses: the stick stays where it was
+            start = engaged & (self._lapse == 0) & (self.rng.random(n) < cfg.lapse_probability)
+            self._lapse[start] = self.rng.integers(cfg.lapse_steps[0], cfg.lapse_steps[1] + 1,
+                                                   int(start.sum()))
+            lapsing = self._lapse > 0
+            decided[lapsing] = self._held[lapsing]
+            self._held[~lapsing] = decided[~lapsing]
+            self._lapse[lapsing] -= 1
         # a bout's first reaction_steps are perception only (full time: from the start)
         active = engaged & ((self._elapsed >= cfg.reaction_steps) | self.full_time)
         if cfg.takeover_budget < 1.0:  # the first robots in line take what the budget allows
