@@ -15,42 +15,44 @@ __all__ = ["clearance_grid", "cost_to_go", "dilate", "obstacle_distance", "short
            "world_to_cell"]
 
 
+_MOVES = ((-1, 0, 1.0), (1, 0, 1.0), (0, -1, 1.0), (0, 1, 1.0),
+          (-1, -1, math.sqrt(2)), (-1, 1, math.sqrt(2)), (1, -1, math.sqrt(2)),
+          (1, 1, math.sqrt(2)))
+
+
 def cost_to_go(free: np.ndarray, goal_cell: tuple[int, int], resolution: float,
                cell_cost: np.ndarray | None = None) -> np.ndarray:
     """Shortest 8-connected path cost from every free cell to ``goal_cell``.
 
     ``free`` is a boolean ``[H, W]`` grid; blocked and unreachable cells get ``inf``. Without
     ``cell_cost`` the cost is the path length (m); with it (``[H, W]``, >= 1, per metre), a
-    move costs its length times the mean of the two cells' costs. Computed by repeated
-    vectorised relaxation (converges in about one pass per cell of the longest path).
+    move costs its length times the mean of the two cells' costs. Dijkstra
+    (``scipy.sparse.csgraph``) from the goal over the grid's moves between free cells (the
+    goal cell counts as free).
     """
-    dist = np.full(free.shape, np.inf)
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import dijkstra
+
     if not free[goal_cell]:
         free = free.copy()
         free[goal_cell] = True
-    dist[goal_cell] = 0.0
-    steps = [(-1, 0, 1.0), (1, 0, 1.0), (0, -1, 1.0), (0, 1, 1.0),
-             (-1, -1, math.sqrt(2)), (-1, 1, math.sqrt(2)), (1, -1, math.sqrt(2)),
-             (1, 1, math.sqrt(2))]
     h, w = free.shape
-    weights = []
-    for dr, dc, length in steps:
+    index = np.arange(h * w).reshape(h, w)
+    sources, targets, weights = [], [], []
+    for dr, dc, length in _MOVES:
+        a = (slice(max(0, -dr), h - max(0, dr)), slice(max(0, -dc), w - max(0, dc)))
+        b = (slice(max(0, dr), h - max(0, -dr)), slice(max(0, dc), w - max(0, -dc)))
+        both = free[a] & free[b]
         if cell_cost is None:
-            weights.append(length * resolution)
+            weight = np.full(int(both.sum()), length * resolution)
         else:
-            a = cell_cost[max(0, -dr):h - max(0, dr), max(0, -dc):w - max(0, dc)]
-            b = cell_cost[max(0, dr):h - max(0, -dr), max(0, dc):w - max(0, -dc)]
-            weights.append(length * resolution * 0.5 * (a + b))
-    while True:
-        best = dist.copy()
-        for (dr, dc, _), weight in zip(steps, weights, strict=True):
-            src = dist[max(0, -dr):h - max(0, dr), max(0, -dc):w - max(0, dc)]
-            dst = best[max(0, dr):h - max(0, -dr), max(0, dc):w - max(0, -dc)]
-            np.minimum(dst, src + weight, out=dst)
-        best[~free] = np.inf
-        if np.array_equal(best, dist):
-            return dist
-        dist = best
+            weight = (length * resolution * 0.5 * (cell_cost[a] + cell_cost[b]))[both]
+        sources.append(index[a][both])
+        targets.append(index[b][both])
+        weights.append(weight)
+    graph = csr_matrix((np.concatenate(weights), (np.concatenate(sources),
+                                                  np.concatenate(targets))), shape=(h * w,) * 2)
+    return dijkstra(graph, directed=True, indices=int(index[goal_cell])).reshape(h, w)
 
 
 def clearance_grid(arena, resolution: float = 0.1) -> np.ndarray:
