@@ -185,6 +185,34 @@ def test_cost_to_go_with_cell_costs_by_hand():
     np.testing.assert_allclose(d, [[0.0, 2.0, 4.0]])
 
 
+def test_cost_to_go_equals_a_plain_bellman_ford_to_the_bit():
+    """Dijkstra against the fixed point of the grid's own recurrence (what cost_to_go computed
+    before scipy), on random grids with and without cell costs: the same floats, so plans and
+    results do not change."""
+    rng = np.random.default_rng(3)
+    moves = [(dr, dc, math.hypot(dr, dc)) for dr in (-1, 0, 1) for dc in (-1, 0, 1)
+             if (dr, dc) != (0, 0)]
+    for trial in range(4):
+        free = rng.random((14, 17)) > 0.3
+        goal = (int(rng.integers(14)), int(rng.integers(17)))
+        cost = 1.0 + 4.0 * rng.random(free.shape) if trial % 2 else None
+        ref = np.full(free.shape, np.inf)
+        ref[goal] = 0.0
+        changed = True
+        while changed:
+            changed = False
+            for r, c in zip(*np.nonzero(free | (np.arange(free.size).reshape(free.shape)
+                                                == goal[0] * 17 + goal[1])), strict=True):
+                for dr, dc, length in moves:
+                    rr, cc = r + dr, c + dc
+                    if 0 <= rr < 14 and 0 <= cc < 17 and (free[rr, cc] or (rr, cc) == goal):
+                        w = (length * 0.2 if cost is None  # the implementation's order
+                             else length * 0.2 * 0.5 * (cost[r, c] + cost[rr, cc]))
+                        if ref[rr, cc] + w < ref[r, c]:
+                            ref[r, c], changed = ref[rr, cc] + w, True
+        np.testing.assert_array_equal(cost_to_go(free, goal, 0.2, cost), ref)
+
+
 def test_obstacle_distance_rings():
     from hmrl.planning import obstacle_distance
 
