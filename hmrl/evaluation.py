@@ -21,6 +21,7 @@ from tensordict import TensorDictBase
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
 from hmrl.envs import EnvConfig, Scenario, make_scenario_source
+from hmrl.metrics import stick_deflection
 from hmrl.stack import build_stack
 
 __all__ = ["EVAL_NAMESPACE", "TRACE_KEYS", "EvaluationResult", "EvaluationScenarios", "evaluate",
@@ -72,7 +73,8 @@ class EvaluationResult:
             "average_return": statistics.fmean(ep["return"] for ep in self.episodes),
             "average_steps": statistics.fmean(ep["steps"] for ep in self.episodes),
             **{key: statistics.fmean(ep[key] for ep in self.episodes)
-               for key in ("takeover_rate", "ltp_share", "ltp_human_share", "ltp_presses")
+               for key in ("takeover_rate", "human_steps", "human_effort", "ltp_share",
+                           "ltp_human_share", "ltp_presses")
                if self.episodes and key in self.episodes[0]},
             **self._suite_summary(),
         }
@@ -182,6 +184,7 @@ def evaluate(
     stuck = np.zeros(num_robots, dtype=bool)
     steps = np.zeros(num_robots, dtype=np.int64)
     active = np.zeros(num_robots, dtype=np.int64)
+    effort = np.zeros(num_robots)  # the human's stick deflection, summed over the episode
     ltp_steps = np.zeros(num_robots, dtype=np.int64)  # an LTP drove
     ltp_human = np.zeros(num_robots, dtype=np.int64)  # a human LTP choice was in force
     ltp_presses = np.zeros(num_robots, dtype=np.int64)
@@ -219,7 +222,9 @@ def evaluate(
             closest = np.minimum(closest, np.hypot(to_goal[:, 0], to_goal[:, 1]))
             steps += 1
             if with_human:
-                active += out["human", "active"][:, 0].numpy()
+                on = out["human", "active"][:, 0].numpy()
+                active += on
+                effort += stick_deflection(out["human", "action"].double().numpy(), on)
             if with_ltp:
                 ltp_steps += nxt["ltp", "engaged"][:, 0].numpy()
                 ltp_human += nxt["ltp", "human"][:, 0].numpy()
@@ -248,6 +253,8 @@ def evaluate(
                                                   int(steps[i]) * dt))
                     if with_human:
                         rows[j]["takeover_rate"] = round(float(active[i] / steps[i]), 4)
+                        rows[j]["human_steps"] = int(active[i])
+                        rows[j]["human_effort"] = round(float(effort[i] / steps[i]), 4)
                     if with_ltp:
                         rows[j]["ltp_share"] = round(float(ltp_steps[i] / steps[i]), 4)
                         rows[j]["ltp_human_share"] = round(float(ltp_human[i] / steps[i]), 4)
@@ -260,6 +267,7 @@ def evaluate(
                 stuck[i] = was_stuck[i] = False
                 trapped[i], closest[i] = 0, np.inf
                 steps[i] = active[i] = 0
+                effort[i] = 0.0
                 ltp_steps[i] = ltp_human[i] = ltp_presses[i] = 0
     if bar is not None:
         bar.close()

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["circling", "spl", "stuck_flags", "times_trapped"]
+__all__ = ["circling", "spl", "stick_deflection", "stuck_flags", "times_trapped"]
 
 
 def stuck_flags(xy: np.ndarray, window: int = 50, min_displacement: float = 0.2) -> np.ndarray:
@@ -20,6 +20,14 @@ def stuck_flags(xy: np.ndarray, window: int = 50, min_displacement: float = 0.2)
         moved = np.linalg.norm(xy[window:] - xy[:-window], axis=-1)
         out[window - 1:] = moved < min_displacement
     return out
+
+
+def stick_deflection(human_action, active):
+    """The human's effort per robot-step: the stick's deflection ``(v_h + |omega_h|) / 2``
+    with a_h in actor space ``[..., 2]`` (v_h = 0 at -1, full speed at +1), 0 where the human
+    is not ``active`` ``[...]``; works on numpy arrays and tensors alike."""
+    v = (human_action[..., 0] + 1.0) / 2.0
+    return (v + abs(human_action[..., 1])) / 2.0 * active
 
 
 def times_trapped(stuck) -> int:

@@ -369,3 +369,14 @@ def test_an_attention_lapse_holds_the_stick_where_it_was():
     assert 0 < int(repeats.sum()) < 11
     with pytest.raises(ValueError, match="lapse_steps"):
         SimulatedOperatorConfig(lapse_steps=(0, 3))
+
+
+def test_stick_deflection_by_hand():
+    from hmrl.metrics import stick_deflection
+
+    a_h = np.array([[-1.0, 0.0], [1.0, -1.0], [0.0, 0.5], [1.0, 1.0]])  # actor space
+    active = np.array([True, True, True, False])
+    # rest: 0; full speed + full turn: 1; half speed + half turn: 0.5; inactive: 0
+    np.testing.assert_allclose(stick_deflection(a_h, active), [0.0, 1.0, 0.5, 0.0])
+    torch.testing.assert_close(stick_deflection(torch.tensor(a_h), torch.tensor(active)),
+                               torch.tensor([0.0, 1.0, 0.5, 0.0], dtype=torch.float64))

@@ -155,6 +155,10 @@ def test_human_only_evaluation_uses_the_operator():
     assert result.summary["takeover_rate"] == 1.0
     # a machine that never moves, overridden by the operator: the robots go places
     assert all(ep["path_length"] > 1.0 for ep in result.episodes)
+    # the human's steps and effort per episode: every step, a stick that moves
+    assert all(ep["human_steps"] == ep["steps"] and 0 < ep["human_effort"] <= 1
+               for ep in result.episodes)
+    assert 0 < result.summary["human_effort"] <= 1
 
 
 def test_console_scripts_train_and_evaluate(tmp_path, monkeypatch, capsys):

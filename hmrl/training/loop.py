@@ -554,12 +554,12 @@ class _Window:
         deflection (|v_h| + |omega_h|) / 2 in actor-space units over all steps)."""
         if ("human", "active") not in data.keys(True):
             return
+        from hmrl.metrics import stick_deflection
+
         active = data["human", "active"][..., 0]
-        a_h = data["human", "action"]
-        stick = ((a_h[..., 0] + 1.0) / 2.0 + a_h[..., 1].abs()) / 2.0
         self.human_steps += active.numel()
         self.active_steps += int(active.sum())
-        self.effort += float((stick * active).sum())
+        self.effort += float(stick_deflection(data["human", "action"], active).sum())
         self.w_m_sum += float(data["w_m"].sum())
 
     def add_episodes(self, data) -> None:
