@@ -56,10 +56,11 @@ def _folders(value: Folders) -> list[Path]:
     return folders
 
 
-def _seed_curves(ax, label: str, curves: list[tuple[list, list]], band: str = "minmax"
-                 ) -> None:
+def _seed_curves(ax, label: str, curves: list[tuple[list, list]], band: str = "minmax",
+                 limits: tuple[float, float] = (-math.inf, math.inf)) -> None:
     """One line per label: the curve itself, or the mean over seeds on the x values all seeds
-    share, with the min-max band (``band="t95"``: the 95 % Student-t interval over seeds)."""
+    share, with the min-max band (``band="t95"``: the 95 % Student-t interval over seeds,
+    clipped to ``limits``, the quantity's possible range)."""
     if len(curves) == 1:
         ax.plot(*curves[0], label=label)
         return
@@ -73,7 +74,8 @@ def _seed_curves(ax, label: str, curves: list[tuple[list, list]], band: str = "m
     if band == "t95":
         from hmrl.reporting import mean_ci
 
-        lows, highs = zip(*(mean_ci(list(c))[1:] for c in columns), strict=True)
+        lows, highs = zip(*((max(limits[0], lo), min(limits[1], hi))
+                            for _, lo, hi in (mean_ci(list(c)) for c in columns)), strict=True)
     else:
         lows, highs = [min(c) for c in columns], [max(c) for c in columns]
     ax.fill_between(common, lows, highs, color=line.get_color(), alpha=0.2, linewidth=0)
@@ -115,11 +117,11 @@ def learning_curves(runs: dict[str, Folders], out: str | Path, x: str = "frames"
         if x == "frames":
             _seed_curves(ax, label, [([r["frames"] for r in rows],
                                       [r["success_rate"] for r in rows]) for rows in logs],
-                         band="t95")
+                         band="t95", limits=(0.0, 1.0))
             if costs:
                 _seed_curves(axes[1], label, [([r["frames"] for r in rows],
                                                [r["training_collisions"] for r in rows])
-                                              for rows in logs], band="t95")
+                                              for rows in logs], band="t95", limits=(0, math.inf))
             continue
         color = None
         for k, rows in enumerate(logs):

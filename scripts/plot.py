@@ -36,6 +36,8 @@ def _pairs(items: list[str]) -> dict[str, list[Path]]:
             matches = sorted(glob.glob(pattern)) if glob.has_magic(pattern) else [pattern]
             if not matches or not all(Path(m).exists() for m in matches):
                 raise SystemExit(f"plot: {label}: no such folder {pattern!r}")
+            if any(Path(m).is_dir() for m in matches):  # run_seed* also matches run_seed0.log
+                matches = [m for m in matches if Path(m).is_dir()]
             folders += [Path(m) for m in matches]
         out[label] = folders
     return out
