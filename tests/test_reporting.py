@@ -262,6 +262,14 @@ def test_learning_curves_from_evals_csv_by_frames_and_by_minutes(tmp_path):
             w.writerows([[1000 * (k + 1), 60.0 * k + seed, r, 5 * k + seed]
                          for k, r in enumerate(rates)])
     folders = {"fast": sorted(tmp_path.glob("fast_seed*"))}
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("plot_script", ROOT / "scripts/plot.py")
+    plot = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(plot)
+    (tmp_path / "fast_seed0.log").write_text("a training log beside its folder\n")
+    # the glob also matches the log: the run folders are kept
+    assert plot._pairs([f"fast={tmp_path / 'fast_seed*'}"]) == folders
     for x in ("frames", "minutes"):
         png, svg = learning_curves(folders, tmp_path / f"curves_{x}", x=x, target=0.9)
         assert png.stat().st_size > 0 and svg.exists()
