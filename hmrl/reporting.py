@@ -415,10 +415,14 @@ def training_table(results: str | Path, labels: list[str] | None = None) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _fmt_ci(values: list[float], scale: float = 1.0, digits: int = 0) -> str:
+def _fmt_ci(values: list[float], scale: float = 1.0, digits: int = 0,
+            limits: tuple[float, float] = (0.0, math.inf)) -> str:
+    """Mean and 95 % t-interval over seeds, the interval clipped to ``limits`` (the
+    quantity's possible range, after ``scale``)."""
     if not values:
         return ""
     mean, lo, hi = (scale * v for v in mean_ci(values))
+    lo, hi = max(limits[0], lo), min(limits[1], hi)
     if len(values) == 1:
         return f"{mean:.{digits}f}"
     return f"{mean:.{digits}f} [{lo:.{digits}f}, {hi:.{digits}f}]"
@@ -428,7 +432,8 @@ def curve_table(results: str | Path, labels: list[str] | None = None,
                 threshold: float = 0.8) -> str:
     """Markdown table of the learning curves under ``results`` (``<label>_seed<k>/evals.csv``
     of ``hmrl-train``): per label and evaluation budget (env frames) the success (mean over
-    seeds, 95 % t-interval), the training collisions and the takeover share so far; then the
+    seeds, 95 % t-interval clipped to the possible range), the training collisions and the
+    takeover share so far; then the
     env frames and human steps at each seed's first evaluation with success >= ``threshold``
     (mean over the seeds reaching it, and how many did)."""
     curves: dict[str, list[list[dict]]] = {}
@@ -465,8 +470,9 @@ def curve_table(results: str | Path, labels: list[str] | None = None,
                           if isinstance(r.get("training_collisions"), (int, float))]
             lines.append(
                 f"| {label if i == 0 else ''} | {len(runs) if i == 0 else ''} | {frames:,} | "
-                f"{_fmt_ci([r['success_rate'] for r in at], 100)} | {_fmt_ci(collisions)} | "
-                f"{_fmt_ci(take, 100)} | {frames_to if i == 0 else ''} | "
+                f"{_fmt_ci([r['success_rate'] for r in at], 100, limits=(0, 100))} | "
+                f"{_fmt_ci(collisions)} | {_fmt_ci(take, 100, limits=(0, 100))} | "
+                f"{frames_to if i == 0 else ''} | "
                 f"{human_to if i == 0 else ''} |")
     return "\n".join(lines) + "\n"
 

@@ -292,8 +292,9 @@ def test_curve_table_gives_success_costs_and_what_reaching_80_percent_took(tmp_p
     lines = table.splitlines()
     assert lines[2] == "| basic | 1 | 10,000 | 20 | 40 |  | never (0 of 1) |  |"
     assert lines[3] == "|  |  | 30,000 | 60 | 90 |  |  |  |"
-    # hm: mean over 2 seeds with the t-interval (t = 12.71, sd 14.14 / sqrt 2 -> +-127)
-    assert lines[4].startswith("| hm | 2 | 10,000 | 60 [-67, 187] | 12 [-13, 37] | 22 [")
+    # hm: mean over 2 seeds with the t-interval (t = 12.71, sd 14.14 / sqrt 2 -> +-127),
+    # clipped to what a rate or a count can be
+    assert lines[4].startswith("| hm | 2 | 10,000 | 60 [0, 100] | 12 [0, 37] | 22 [")
     assert lines[4].endswith("| 30,000 (2 of 2) | 4,000 |")  # both at 30k, 3000 and 5000
     assert lines[5].startswith("|  |  | 30,000 | 88 [")
     with pytest.raises(ValueError, match="no evals.csv"):
