@@ -70,12 +70,14 @@ class BackgroundLearner:
     def _run(self) -> None:
         try:
             while not self._stop.is_set():
-                with self._lock:
+                with self._lock:  # claimed under the lock: observe() adds to the same debt
                     ready = self.learner.owed() >= 1
+                    if ready:
+                        self.learner.claim()
                 if not ready:
                     time.sleep(0.002)
                     continue
-                self.learner.update()
+                self.learner.update(claimed=True)
                 self.updates += 1
                 if self.updates % self.publish_every == 0:
                     snapshot = _clone(self.learner.actor.state_dict())

@@ -92,10 +92,16 @@ class Learner:
         """Updates due now (``utd_ratio`` per frame observed since learning started)."""
         return int(self._debt)
 
-    def update(self) -> dict[str, float]:
+    def claim(self) -> None:
+        """Count one owed update as done (what :meth:`update` does first; a learner thread
+        calls it under the lock that guards :meth:`observe`, then ``update(claimed=True)``)."""
+        self._debt = max(0.0, self._debt - 1)
+
+    def update(self, claimed: bool = False) -> dict[str, float]:
         """One TD3 update on a uniform batch (the actor every ``policy_delay``-th, once
         ``actor_freeze_frames`` have passed)."""
-        self._debt = max(0.0, self._debt - 1)
+        if not claimed:
+            self.claim()
         return td3_update(self.td3, self.sample(), self.algo.policy_delay,
                           update_actor=self.frames >= self.actor_freeze_frames)
 
