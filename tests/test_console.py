@@ -98,8 +98,9 @@ def test_headless_live_training_learns_in_the_background(tmp_path):
           "model.critic_widths=[32,32]", "algo.buffer_size=1000", "train.torch_threads=1"])
     summary = json.loads((run_dir / "summary.json").read_text())
     assert summary["frames"] == 150
-    # the learner ran beside the control loop (it may lag a little behind the 110 owed)
-    assert 20 <= summary["updates"] <= 110
+    # the learner ran beside the control loop (it may lag a little behind the 111 owed: one
+    # per frame from the 40th, which completes the warm-up, to the 150th)
+    assert 20 <= summary["updates"] <= 111
     actor = load_actor(run_dir / "actor.pt")
     out = actor(TensorDict({"observation": torch.zeros(1, 24)}, [1]))
     assert out["action"].shape == (1, 2)
