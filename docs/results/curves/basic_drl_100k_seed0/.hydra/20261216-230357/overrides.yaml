@@ -1,0 +1,3 @@
+- experiment=basic_drl_100k
+- seed=0
+- logger.progress_bar=false

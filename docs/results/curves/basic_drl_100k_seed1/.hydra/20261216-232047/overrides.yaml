@@ -1,0 +1,3 @@
+- experiment=basic_drl_100k
+- seed=1
+- logger.progress_bar=false

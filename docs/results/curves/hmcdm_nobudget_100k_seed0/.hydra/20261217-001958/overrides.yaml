@@ -1,0 +1,5 @@
+- seed=0
+- logger.progress_bar=false
+- experiment=hmcdm_100k
+- human.simulated.takeover_budget=1.0
+- name=hmcdm_nobudget_100k

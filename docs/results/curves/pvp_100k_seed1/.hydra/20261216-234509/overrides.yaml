@@ -1,0 +1,3 @@
+- experiment=pvp_100k
+- seed=1
+- logger.progress_bar=false

@@ -1,0 +1,3 @@
+- experiment=pvp_100k
+- seed=2
+- logger.progress_bar=false
