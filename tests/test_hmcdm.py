@@ -1,3 +1,4 @@
+import dataclasses
 import math
 
 import numpy as np
@@ -255,6 +256,16 @@ def test_the_takeover_budget_caps_the_share_of_steps_in_control(budget):
     copy.bind(env.base_env)
     copy.load_state_dict(operator.state_dict())
     assert copy._budget.tolist() == operator._budget.tolist()
+    if budget < 1.0:  # robot 0 first: it gets all of the help
+        per_robot = out["next", "hmcdm", "human_active"].float().mean((1, 2))
+        assert per_robot[0] > 0.6 and per_robot[1:].max() < 0.1
+        rotating = SimulatedOperator(dataclasses.replace(cfg, budget_order="rotate"), seed=0)
+        out = hmcdm_env(make_arena(half=6.0), rotating, n=3).rollout(
+            40, ConstantPolicy((0.0, 0.0)), break_when_any_done=False)
+        per_robot = out["next", "hmcdm", "human_active"].float().mean((1, 2))
+        # the same share, spread over the three robots
+        assert budget - 0.05 < float(per_robot.mean()) <= budget
+        assert float(per_robot.min()) > 0.15
 
 
 def test_bouts_start_with_a_perception_delay_and_full_time_drives_always():

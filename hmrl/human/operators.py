@@ -109,6 +109,9 @@ class SimulatedOperatorConfig:
     system's target unless it is clearly worse. ``takeover_budget``: the largest share of
     robot-steps (counted from ``bind``, over all robots and episodes) in which the operator
     may be in control; past it, the robots that would take over wait (1: no limit).
+    ``budget_order``: who gets the budget when it binds: ``index`` (robot 0 first, always: a
+    few robots get all the help) or ``rotate`` (the first place moves on by one robot each
+    step, so the help is spread over the robots).
     ``lapse_probability``: per engaged step, the chance that attention lapses for
     ``lapse_steps`` (low, high) steps, during which the stick stays where it was (the command
     in force when the lapse began; people glance away, and keep their hand still).
@@ -142,6 +145,7 @@ class SimulatedOperatorConfig:
     ltp_when: str = "always"
     ltp_margin: float = 0.0
     takeover_budget: float = 1.0
+    budget_order: str = "index"
     lapse_probability: float = 0.0
     lapse_steps: tuple[int, int] = (5, 20)
     doubt_quantile: float = 0.0
@@ -150,6 +154,8 @@ class SimulatedOperatorConfig:
     doubt_warmup: int = 1000
 
     def __post_init__(self) -> None:
+        if self.budget_order not in ("index", "rotate"):
+            raise ValueError(f"budget_order must be index or rotate, got {self.budget_order!r}")
         if not 0.0 <= self.doubt_quantile < 1.0:
             raise ValueError(f"doubt_quantile must be in [0, 1) (0: off), "
                              f"got {self.doubt_quantile}")
@@ -424,10 +430,15 @@ class SimulatedOperator:
             self._lapse[lapsing] -= 1
         # a bout's first reaction_steps are perception only (full time: from the start)
         active = engaged & ((self._elapsed >= cfg.reaction_steps) | self.full_time)
-        if cfg.takeover_budget < 1.0:  # the first robots in line take what the budget allows
+        if cfg.takeover_budget < 1.0:  # the robots first in line take what the budget allows
+            steps = int(self._budget[0]) // n
             self._budget[0] += n
             allowed = max(0, int(cfg.takeover_budget * self._budget[0]) - int(self._budget[1]))
-            active &= np.cumsum(active) <= allowed
+            line = (np.arange(n) if cfg.budget_order == "index"  # robot 0 first, always
+                    else np.roll(np.arange(n), -(steps % n)))    # first place rotates
+            kept = np.zeros(n, dtype=bool)
+            kept[line] = active[line] & (np.cumsum(active[line]) <= allowed)
+            active = kept
             self._budget[1] += int(active.sum())
         self._elapsed[engaged] += 1
         if not self.full_time:
