@@ -1,0 +1,3 @@
+- experiment=hmcdm_rotate_100k
+- seed=0
+- logger.progress_bar=false

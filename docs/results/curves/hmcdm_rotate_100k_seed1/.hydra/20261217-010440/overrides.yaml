@@ -1,0 +1,3 @@
+- experiment=hmcdm_rotate_100k
+- seed=1
+- logger.progress_bar=false
