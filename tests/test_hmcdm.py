@@ -243,7 +243,8 @@ def test_the_takeover_budget_caps_the_share_of_steps_in_control(budget):
     """An operator who would drive every step (bouts back to back, no delay) is held to its
     share; the state (counts) survives a state_dict round trip."""
     cfg = SimulatedOperatorConfig(map="true", bout_probability=1.0, bout_steps=(50, 50),
-                                  reaction_steps=0, command_noise=0.0, takeover_budget=budget)
+                                  reaction_steps=0, command_noise=0.0, takeover_budget=budget,
+                                  budget_order="index")
     operator = SimulatedOperator(cfg, seed=0)
     env = hmcdm_env(make_arena(half=6.0), operator, n=3)
     out = env.rollout(40, ConstantPolicy((0.0, 0.0)), break_when_any_done=False)

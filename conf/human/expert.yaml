@@ -26,7 +26,7 @@ simulated:
   takeover_budget: 1.0     # largest share of robot-steps in control (1: no limit)
   lapse_probability: 0.0    # per engaged step: attention lapses, the stick held still
   lapse_steps: [5, 20]      # steps a lapse lasts
-  budget_order: index      # index (robot 0 first) | rotate (the first place moves each step)
+  budget_order: rotate     # rotate (the first place moves each step) | index (robot 0 first)
   doubt_quantile: 0.0      # > 0: also steps in when the policy's doubt exceeds this quantile of recent doubts
   doubt_signal: disagreement  # disagreement (|Q1 - Q2|) | low_q (-min Q)
   doubt_window: 5000       # robot-steps of recent doubts

@@ -109,9 +109,10 @@ class SimulatedOperatorConfig:
     system's target unless it is clearly worse. ``takeover_budget``: the largest share of
     robot-steps (counted from ``bind``, over all robots and episodes) in which the operator
     may be in control; past it, the robots that would take over wait (1: no limit).
-    ``budget_order``: who gets the budget when it binds: ``index`` (robot 0 first, always: a
-    few robots get all the help) or ``rotate`` (the first place moves on by one robot each
-    step, so the help is spread over the robots).
+    ``budget_order``: who gets the budget when it binds: ``rotate`` (the default: the first
+    place moves on by one robot each step, so the help is spread over the robots) or
+    ``index`` (robot 0 first, always: a few robots get all the help; the hmcdm_100k results
+    before 2026-12-17 used it).
     ``lapse_probability``: per engaged step, the chance that attention lapses for
     ``lapse_steps`` (low, high) steps, during which the stick stays where it was (the command
     in force when the lapse began; people glance away, and keep their hand still).
@@ -145,7 +146,7 @@ class SimulatedOperatorConfig:
     ltp_when: str = "always"
     ltp_margin: float = 0.0
     takeover_budget: float = 1.0
-    budget_order: str = "index"
+    budget_order: str = "rotate"
     lapse_probability: float = 0.0
     lapse_steps: tuple[int, int] = (5, 20)
     doubt_quantile: float = 0.0
