@@ -7,7 +7,7 @@ PY := $(VENV)/bin/python
 TORCH_SPEC ?= torch==2.13.0
 STAMP := $(VENV)/.hmrl-installed
 
-.PHONY: demo test test-all lint docs-check bench clean
+.PHONY: demo test test-slow test-all lint docs-check bench clean
 
 $(STAMP): pyproject.toml
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -21,6 +21,10 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	$(PY) -m pytest -q
+
+# the slow tests outside tests/test_docs.py (docs-check runs those): CI runs them too
+test-slow: $(STAMP)
+	$(PY) -m pytest -q -m slow --ignore=tests/test_docs.py
 
 test-all: $(STAMP)
 	$(PY) -m pytest -q -m ""

@@ -1,10 +1,12 @@
 import numpy as np
+import pytest
 from PIL import Image
 
 from hmrl.demo import MODELS, main
 from hmrl.reporting import read_csv
 
 
+@pytest.mark.slow  # four committed policies evaluated (~10 s): `make test-slow` (and CI) runs it
 def test_demo_compares_the_committed_policies(tmp_path, capsys):
     for label, (checkpoint, _) in MODELS.items():
         assert checkpoint.is_file(), f"the committed {label} policy is missing"

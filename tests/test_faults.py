@@ -51,6 +51,7 @@ def _start(run_dir: Path, resume: bool) -> subprocess.Popen:
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
 
 
+@pytest.mark.slow  # three training subprocesses (~15-25 s): `make test-slow` (and CI) runs it
 def test_killed_at_random_moments_then_resumed_ends_like_an_uninterrupted_run(tmp_path):
     reference = tmp_path / "uninterrupted"
     train(compose(RUN), reference)
