@@ -222,6 +222,35 @@ def test_removal_rules_visited_blocked_and_unreachable():
     assert (torch.linalg.vector_norm(stored - selected, dim=-1) > 1e-6).all()
 
 
+def test_a_robot_frozen_on_its_point_gives_it_up_after_freeze_steps():
+    """The policy that neither moves nor turns towards its LTP: with freeze_steps the point
+    counts as unreachable after that many steps (long before the step budget); turning in
+    place is not frozen; off (0), the point stays."""
+    arena = make_arena(boxes=[(2.0, 0.0, 0.1, 1.0, 0.0)], half=6.0)
+    still = ConstantPolicy((-1.0, 0.0))  # v = 0, omega = 0
+    picks = {}
+    for freeze in (0, 4):
+        env, ltp = ltp_env(arena, (-3.0, 0.0, 0.0), (4.0, 0.0),
+                           config=LTPConfig(step_budget=80, freeze_steps=freeze))
+        out = env.rollout(8, still, auto_reset=False, tensordict=env.reset())
+        picks[freeze] = out["next", "ltp", "selected"][0]
+        assert out["next", "ltp", "engaged"][0].all()
+    assert torch.equal(picks[0], picks[0][:1].expand(8, 2))  # off: the same point all along
+    changed = (picks[4] != picks[4][0]).any(-1)
+    # the reset selects it, steps 1-4 (rows 0-3) count to 4, step 5 gives it up
+    assert not changed[:4].any() and changed[4]
+    turning = ConstantPolicy((-1.0, 1.0))  # v = 0, omega at its maximum: turning in place
+    env, ltp = ltp_env(arena, (-3.0, 0.0, 0.0), (4.0, 0.0),
+                       config=LTPConfig(step_budget=80, freeze_steps=4, freeze_turn=0.25))
+    counts = []
+    out = env.rollout(8, turning, auto_reset=False, tensordict=env.reset(),
+                      callback=lambda *_: counts.append(int(ltp._still.max())))
+    assert float(out["next", "pose"][0, -1, 2]) > 0.5  # it did turn
+    assert max(counts) < 4
+    with pytest.raises(ValueError, match="freeze_distance"):
+        LTPConfig(freeze_distance=0.0)
+
+
 def _guided_u_trap(operator_map: str, ltp_when: str = "always",
                    ltp_config: LTPConfig | None = None, ltp_margin: float = 0.0):
     """A U-trap open to the left, the goal behind its closed end, the robot inside looking

@@ -24,7 +24,10 @@ class LTPConfig:
     along the line from the robot until it keeps that clearance,
     :func:`~hmrl.ltp.candidates.pull_back`, and dropped only when no point of that line
     does), ``step_budget`` (steps a selected point may take before it counts
-    as unreachable). Scoring: ``w1``, ``w2``, ``obstacle_penalty`` (P_o; the paper's value is
+    as unreachable), ``freeze_steps`` (> 0: a selected point also counts as unreachable once
+    the robot, driving to it, has neither moved ``freeze_distance`` m nor turned
+    ``freeze_turn`` rad for that many consecutive steps: the policy does not even try;
+    0: off, as the paper). Scoring: ``w1``, ``w2``, ``obstacle_penalty`` (P_o; the paper's value is
     -1) within ``obstacle_radius``; ``top_k`` shown to the operator. Switching: the global goal
     drives when it is within ``direct_distance`` and the scan shows a corridor of half-width
     ``corridor`` free up to it, or whenever it is within ``near_distance``; otherwise the best
@@ -64,6 +67,9 @@ class LTPConfig:
     obstacle_clearance: float = 0.4
     pull_back: bool = False
     step_budget: int = 80
+    freeze_steps: int = 0
+    freeze_distance: float = 0.1
+    freeze_turn: float = 0.5
     w1: float = 1.3
     w2: float = 0.7
     obstacle_penalty: float = 1.0
@@ -88,12 +94,13 @@ class LTPConfig:
         positive = ("close_angle", "close_radius", "far_angle", "far_radius", "gap_threshold",
                     "sector_stride", "depth", "capacity", "dedup_radius", "reach_radius",
                     "step_budget", "obstacle_radius", "top_k", "opening_offset", "stall_steps",
-                    "stall_progress", "map_size", "map_resolution", "map_replan_every")
+                    "stall_progress", "map_size", "map_resolution", "map_replan_every",
+                    "freeze_distance", "freeze_turn")
         for name in positive:
             if not getattr(self, name) > 0:
                 raise ValueError(f"ltp.{name} must be > 0, got {getattr(self, name)}")
         for name in ("obstacle_clearance", "direct_distance", "corridor", "w1", "w2",
-                     "near_distance", "switch_margin", "map_inflation"):
+                     "near_distance", "switch_margin", "map_inflation", "freeze_steps"):
             if getattr(self, name) < 0:
                 raise ValueError(f"ltp.{name} must be >= 0, got {getattr(self, name)}")
         if self.gap_target not in ("edge_midpoint", "opening"):

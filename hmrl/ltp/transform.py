@@ -53,7 +53,8 @@ _OUT = ("candidates", "scores", "shown", "selected", "engaged", "armed", "count"
         "override", "pressed", "global_goal_polar")
 #: per-robot decision state besides the two memories (attributes ``_<name>``)
 _DECISION_STATE = ("selected", "steps_on", "human", "shown", "shown_ok", "best", "since",
-                   "armed", "seen", "origin", "field", "has_field", "field_age", "map_changed")
+                   "armed", "seen", "origin", "field", "has_field", "field_age", "map_changed",
+                   "anchor", "still")
 
 
 class LTPGoal(Transform):
@@ -109,6 +110,10 @@ class LTPGoal(Transform):
         self.spent = LTPMemory.empty(n, self.config.capacity)  # visited or unreachable
         self._selected = torch.full((n,), -1, dtype=torch.int64)
         self._steps_on = torch.zeros(n, dtype=torch.int64)
+        # freeze_steps: the pose (x, y, heading) where the robot last moved or turned while
+        # driving to the selected point, and the steps since
+        self._anchor = torch.zeros(n, 3)
+        self._still = torch.zeros(n, dtype=torch.int64)
         self._human = torch.full((n,), -1, dtype=torch.int64)
         self._shown = torch.zeros(n, self.config.top_k, dtype=torch.int64)
         self._shown_ok = torch.zeros(n, self.config.top_k, dtype=torch.bool)
@@ -143,7 +148,8 @@ class LTPGoal(Transform):
         hits = endpoints(ranges, beams, pose)
         hit_ok = ranges < max_range - 1e-3
         here = pose[:, None, :2]
-        # 1. removals: visited, next to an obstacle, unreachable (step budget spent)
+        # 1. removals: visited, next to an obstacle, unreachable (step budget spent, or the
+        #    robot frozen while driving to it)
         used = mem.used()
         stored = mem.xy[:, :used]
         to_hit = nearest_distance(stored, hits, hit_ok)  # [N, used]
@@ -151,6 +157,8 @@ class LTPGoal(Transform):
         remove[:, :used] = ((torch.linalg.vector_norm(stored - here, dim=-1) < cfg.reach_radius)
                             | (to_hit < cfg.obstacle_clearance))
         expired = (self._selected >= 0) & (self._steps_on >= cfg.step_budget)
+        if cfg.freeze_steps > 0:
+            expired |= (self._selected >= 0) & (self._still >= cfg.freeze_steps)
         rows = torch.arange(n)
         remove[rows[expired], self._selected[expired]] = True
         remove &= mem.valid
@@ -215,6 +223,8 @@ class LTPGoal(Transform):
         target = torch.where((chosen >= 0)[:, None], mem.xy[rows, chosen.clamp(min=0)], goal)
         same = (chosen >= 0) & (chosen == self._selected) & ~remove[rows, chosen.clamp(min=0)]
         self._steps_on = torch.where(same, self._steps_on + 1, 0)
+        if cfg.freeze_steps > 0:
+            self._track_freeze(pose, same)
         self._selected = chosen
         self._shown, self._shown_ok = index, ok
         shown_scores = torch.where(ok, torch.gather(scores, 1, index), torch.inf)
@@ -260,6 +270,18 @@ class LTPGoal(Transform):
         self._field_age = torch.where(due, 0, self._field_age + 1)
         return path_goal_distance(self._field, self._origin, cfg.map_resolution, self.memory.xy,
                                   goal, self._has_field, cfg.map_size)
+
+    def _track_freeze(self, pose: torch.Tensor, same: torch.Tensor) -> None:
+        """Counts the steps the robot has stayed within ``freeze_distance`` m and
+        ``freeze_turn`` rad of its anchor pose while driving to the same point (``same``
+        [N]); a new point, a move or a turn re-anchors at ``pose`` [N, 3]."""
+        cfg = self.config
+        moved = torch.linalg.vector_norm(pose[:, :2] - self._anchor[:, :2], dim=-1)
+        turned = torch.remainder(pose[:, 2] - self._anchor[:, 2] + torch.pi,
+                                 2 * torch.pi) - torch.pi
+        still = same & (moved < cfg.freeze_distance) & (turned.abs() < cfg.freeze_turn)
+        self._still = torch.where(still, self._still + 1, 0)
+        self._anchor = torch.where(still[:, None], self._anchor, pose)
 
     def _stalled(self, to_goal: torch.Tensor) -> torch.Tensor:
         """Updates the progress record with this step's goal distance ``to_goal`` [N] (m);
