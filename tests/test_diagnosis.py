@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -81,3 +83,29 @@ def test_evaluation_traces_match_the_episode_rows_and_round_trip(tmp_path):
     np.savez(tmp_path / "other.npz", x=np.zeros(2))
     with pytest.raises(ValueError, match="not an hmrl trace file"):
         read_traces(tmp_path / "other.npz")
+
+
+def test_trap_events_tell_frozen_from_turning_and_back_and_forth():
+    from hmrl.ltp.diagnosis import trap_events
+
+    steps = 60
+    still = np.zeros((steps + 1, 3))
+    target = np.tile([0.0, 1.0], (steps + 1, 1))  # to the left: bearing pi / 2
+    engaged = np.r_[np.zeros(11, bool), np.ones(steps - 10, bool)]
+    (event,) = trap_events({"pose": still, "target": target, "engaged": engaged})
+    # flagged first after step 50; its window is poses 0..50, an LTP drove from pose 11 on
+    assert event["step"] == 50 and event["kind"] == "frozen"
+    assert event["ltp_share"] == pytest.approx(40 / 51)
+    assert event["bearing"] == pytest.approx(math.pi / 2)
+    turning = still.copy()
+    turning[:, 2] = 0.05 * np.arange(steps + 1)  # 2.5 rad over the window, in place
+    assert [e["kind"] for e in trap_events({"pose": turning, "target": target,
+                                            "engaged": engaged})] == ["turning"]
+    shuttle = still.copy()
+    out_and_back = np.r_[np.linspace(0, 1, 26), np.linspace(1, 0, 26)[1:]]  # 1 m out, back
+    shuttle[:51, 0] = out_and_back
+    (event,) = trap_events({"pose": shuttle, "target": target, "engaged": engaged})
+    assert event["kind"] == "back_and_forth" and event["step"] == 50
+    moving = still.copy()
+    moving[:, 0] = 0.05 * np.arange(steps + 1)
+    assert trap_events({"pose": moving, "target": target, "engaged": engaged}) == []

@@ -32,7 +32,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["MECHANISMS", "classify_failure", "segment_clearance", "target_returns"]
+__all__ = ["MECHANISMS", "TRAP_KINDS", "classify_failure", "segment_clearance",
+           "target_returns", "trap_events"]
 
 MECHANISMS = ("target_at_obstacle", "line_clips_obstacle", "ltp_other", "goal_drove",
               "target_oscillation", "trapped", "too_slow")
@@ -102,3 +103,39 @@ def classify_failure(arena, trace: dict, outcome: str, collision_distance: float
             return "trapped"
         return "too_slow"
     raise ValueError(f"classify_failure needs a collision or timeout outcome, got {outcome!r}")
+
+
+#: What the robot did in the ``window`` steps before each time it was flagged trapped
+TRAP_KINDS = ("frozen", "turning", "back_and_forth")
+
+
+def trap_events(trace: dict, window: int = 50, min_displacement: float = 0.2,
+                turn: float = 1.0) -> list[dict]:
+    """Each time an episode got trapped (a run of the local-optimum flag, recomputed from the
+    poses with :func:`hmrl.metrics.stuck_flags`), what happened in the ``window`` steps
+    before it was first flagged: ``kind`` is ``frozen`` (the robot stayed within
+    ``min_displacement`` m of where the window began and its heading within a range of
+    ``turn`` rad), ``turning`` (stayed within that distance, turned more) or
+    ``back_and_forth`` (went further and came back); ``ltp_share``: the share of the window
+    in which an LTP drove; ``bearing``: the mean |bearing| (rad, robot frame) of the target in
+    force over the window."""
+    from hmrl.metrics import stuck_flags
+
+    pose = np.asarray(trace["pose"], float)
+    target, engaged = np.asarray(trace["target"], float), np.asarray(trace["engaged"], bool)
+    flags = stuck_flags(pose[:, :2], window, min_displacement)
+    starts = np.flatnonzero(flags & ~np.r_[False, flags[:-1]])
+    events = []
+    for t in starts:  # flag index t is step t + 1: the window is poses t + 1 - window .. t + 1
+        seg = slice(t + 1 - window, t + 2)
+        p, g = pose[seg], target[seg]
+        inside = np.linalg.norm(p[:, :2] - p[0, :2], axis=-1).max() < min_displacement
+        heading = np.unwrap(p[:, 2])
+        kind = ("back_and_forth" if not inside
+                else "frozen" if heading.max() - heading.min() < turn else "turning")
+        bearing = np.arctan2(g[:, 1] - p[:, 1], g[:, 0] - p[:, 0]) - p[:, 2]
+        bearing = np.abs(np.angle(np.exp(1j * bearing)))
+        events.append({"step": int(t + 1), "kind": kind,
+                       "ltp_share": float(engaged[seg].mean()),
+                       "bearing": float(bearing.mean())})
+    return events

@@ -1,0 +1,83 @@
+"""What the robot does when it gets trapped: each local-optimum event, by kind, per family.
+
+Reads ``hmrl-bench`` output folders evaluated with ``eval.trace=true`` and, for every family
+and system, counts the times trapped (runs of the local-optimum flag: >= 50 steps with
+< 0.2 m displacement) and what the robot did in the 50 steps before each
+(:func:`hmrl.ltp.diagnosis.trap_events`): ``frozen`` (stayed put, heading within 1 rad),
+``turning`` (stayed put, turned more), ``back_and_forth`` (left and came back); how many of
+them had an LTP driving for at least half the window; and the median |bearing| of the target
+in force. Prints a markdown table (``--write FILE --block NAME`` puts it between
+``<!-- NAME:start -->`` and ``<!-- NAME:end -->``).
+
+Run: ``python scripts/trap_events.py LABEL=DIR[,DIR...] [LABEL=DIR ...]
+[--families cul_de_sac rooms ...] [--write docs/ltp.md --block trap_events]``
+(several folders per label: one per training seed, pooled).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+
+def _row(label: str, family: str, folders: list[Path]) -> str | None:
+    from hmrl.evaluation import read_traces
+    from hmrl.ltp.diagnosis import TRAP_KINDS, trap_events
+
+    events, episodes = [], 0
+    for folder in folders:
+        path = folder / f"eval_{family}" / "traces.npz"
+        if not path.exists():
+            raise SystemExit(f"error: {path} missing: evaluate with eval.trace=true")
+        for trace in read_traces(path):
+            events += trap_events(trace)
+            episodes += 1
+    if not episodes:
+        return None
+    n = len(events)
+
+    def share(test) -> str:
+        return f"{100 * sum(map(test, events)) / n:.0f}" if n else ""
+
+    kinds = " | ".join(share(lambda e, k=k: e["kind"] == k) for k in TRAP_KINDS)
+    ltp = share(lambda e: e["ltp_share"] >= 0.5)
+    bearing = f"{np.median([e['bearing'] for e in events]):.2f}" if n else ""
+    return (f"| {family} | {label} | {episodes} | {100 * n / episodes:.1f} | {kinds} | {ltp} | "
+            f"{bearing} |")
+
+
+def main(argv: list[str] | None = None) -> None:
+    from hmrl.reporting import write_between_markers
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("runs", nargs="+", help="LABEL=DIR[,DIR...]")
+    parser.add_argument("--families", nargs="+",
+                        default=["cul_de_sac", "rooms", "office", "clutter", "maze"])
+    parser.add_argument("--write", type=Path)
+    parser.add_argument("--block", default="trap_events")
+    args = parser.parse_args(argv)
+    runs = []
+    for item in args.runs:
+        label, sep, dirs = item.partition("=")
+        if not sep or not dirs:
+            raise SystemExit(f"error: {item!r} is not LABEL=DIR[,DIR...]")
+        runs.append((label, [Path(d) for d in dirs.split(",")]))
+    lines = ["| family | system | episodes | times trapped / 100 ep | frozen % | turning % | "
+             "back and forth % | LTP drove >= half the window % | median target bearing rad |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for family in args.families:
+        for label, folders in runs:
+            row = _row(label, family, folders)
+            if row:
+                lines.append(row)
+    table = "\n".join(lines)
+    print(table)
+    if args.write:
+        write_between_markers(args.write, table, args.block)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
