@@ -16,6 +16,9 @@ reach_radius: 0.5                 # m: visited
 obstacle_clearance: 0.4           # m: removed when a return is this close
 pull_back: false                  # true: new points that close move back towards the robot first
 step_budget: 80                   # steps before a selected point counts as unreachable
+freeze_steps: 0                   # > 0: unreachable too once the robot neither moved
+freeze_distance: 0.1              #   freeze_distance m nor turned freeze_turn rad for that
+freeze_turn: 0.5                  #   many steps while driving to it (not in the paper: off)
 w1: 1.3
 w2: 0.7
 obstacle_penalty: 1.0             # P_o; the paper's literal value is -1 (see docs/ltp.md)
