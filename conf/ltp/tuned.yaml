@@ -1,4 +1,4 @@
-# hmrl's LTP defaults: the paper's LTP settings (Table 1) with four changes, each chosen by an
+# hmrl's LTP defaults: the paper's LTP settings (Table 1) with five changes, each chosen by an
 # experiment on scenarios disjoint from the reported ones (docs/results.md):
 # - the weights swapped towards the goal (w1 = 0.7, w2 = 1.3): on evaluation scenarios 0-199 of
 #   env=trap_field Table 1's w1 = 1.3, w2 = 0.7 made the robot wander and collide ("Choosing
@@ -11,7 +11,12 @@
 # - goal_distance: revealed: d_g is the path length on the map the robot's lidar revealed in
 #   the episode, not the straight line, so points behind a wall already seen (inside a U, the
 #   start room's far wall) stop looking near the goal ("d_g along the revealed map", same
-#   tuning range).
+#   tuning range);
+# - freeze_steps: 10: a point the robot has neither moved 0.1 m nor turned 0.5 rad towards for
+#   1 s (at w_max = 1 rad/s it could have turned twice that) counts as unreachable. Most times
+#   trapped with LTPs were the policy standing still facing a point to its side or behind
+#   ("What trapped means with LTPs", docs/ltp.md); 10 steps did better than 20 on the
+#   tuning range, 5 (0.5 s) would give up on a robot turning at full rate.
 # The default of ltp_drl and hmdrl; ltp=paper is Table 1 (LTPs always engaged).
 defaults:
   - paper
@@ -23,3 +28,4 @@ stall_steps: 25
 pull_back: true
 obstacle_clearance: 0.5
 goal_distance: revealed
+freeze_steps: 10
