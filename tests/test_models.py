@@ -148,3 +148,29 @@ def test_batched_tfc_q_value_equals_each_critic():
     assert q.shape == (3, 7, 1)
     for k, critic in enumerate(critics):
         torch.testing.assert_close(q[k], critic(s, a))
+
+
+def test_preactivation_penalty_adds_its_term_and_pulls_a_saturated_actor_back():
+    """actor loss = -Q1 + lambda mean(pre-tanh^2); a saturated actor (pre-tanh ~ 25) gets no
+    gradient from Q alone, and the penalty's gradient brings it back into range."""
+    model = ModelConfig((32, 24), (32, 24))
+    plain = make_td3(SPEC, model, AlgoConfig())
+    penalised = make_td3(SPEC, model, AlgoConfig(preactivation_penalty=1e-3))
+    penalised.loss.load_state_dict(plain.loss.state_dict())
+    b = batch(16, seed=4)
+    state = b["observation"]
+    pre = plain.actor.module.preactivation(state)
+    torch.testing.assert_close(torch.tanh(pre), plain.actor.module(state))
+    loss_plain, _ = plain.loss.actor_loss(b)
+    loss_pen, _ = penalised.loss.actor_loss(b)
+    torch.testing.assert_close(loss_pen, loss_plain + 1e-3 * pre.pow(2).mean())
+    for td3 in (plain, penalised):  # drive the last layer's bias into saturation
+        with torch.no_grad():
+            td3.actor.module.net[-2].bias.fill_(25.0)
+    last_bias = [td3.actor.module.net[-2].bias for td3 in (plain, penalised)]
+    g_plain = torch.autograd.grad(plain.loss.actor_loss(b)[0], last_bias[0])[0]
+    g_pen = torch.autograd.grad(penalised.loss.actor_loss(b)[0], last_bias[1])[0]
+    assert g_plain.abs().max() < 1e-8  # tanh'(25) ~ 1e-21: Q cannot move it
+    assert (g_pen > 1e-3).all()  # the penalty pushes the bias down, towards the range
+    with pytest.raises(ValueError, match="preactivation_penalty"):
+        AlgoConfig(preactivation_penalty=-1.0)

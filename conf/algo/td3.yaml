@@ -23,3 +23,4 @@ objective: td3             # td3 | pvp (the PVP-style baseline, conf/algo/pvp.ya
 reward_scale: 1.0          # env reward in the TD targets
 proxy_value: 1.0           # pvp only: Q(s, a_h) -> +1, Q(s, a_m) -> -1 on takeovers
 human_batch_share: 0.5     # pvp only: share of each batch from the human buffer
+preactivation_penalty: 0.0 # > 0: + that x mean(pre-tanh actor output ^ 2) in the actor loss

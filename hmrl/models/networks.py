@@ -39,6 +39,10 @@ class Actor(nn.Module):
     def forward(self, state: torch.Tensor) -> torch.Tensor:
         return self.net(state)
 
+    def preactivation(self, state: torch.Tensor) -> torch.Tensor:
+        """The output before the final tanh (``forward`` is its tanh)."""
+        return self.net[:-1](state)
+
 
 class TFCCritic(nn.Module):
     """Q(s, a) with transformation (TFC) and combination (CFC) layers, Eq. (3).

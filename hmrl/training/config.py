@@ -44,7 +44,11 @@ class AlgoConfig:
     ``objective``: ``td3`` (the paper's) or ``pvp`` (the PVP-style baseline of
     :mod:`hmrl.training.pvp`: ``proxy_value`` labels on the human's takeovers, a separate
     human buffer supplying ``human_batch_share`` of each batch). ``reward_scale`` multiplies
-    the env reward in the TD targets (PVP: 0, reward-free).
+    the env reward in the TD targets (PVP: 0, reward-free). ``preactivation_penalty`` > 0
+    adds that times the mean squared pre-tanh output of the actor to the actor loss (as SAC's
+    reference code does): an actor driven into tanh saturation gets no gradient from Q and
+    stays there (a policy fixed at v = 0, |omega| = 1; docs/results.md, "Sample efficiency");
+    the penalty pulls it back. 0: off (the paper's TD3).
     """
 
     gamma: float = 0.99
@@ -71,6 +75,7 @@ class AlgoConfig:
     reward_scale: float = 1.0
     proxy_value: float = 1.0
     human_batch_share: float = 0.5
+    preactivation_penalty: float = 0.0
 
     def __post_init__(self) -> None:
         if self.objective not in ("td3", "pvp"):
@@ -82,6 +87,9 @@ class AlgoConfig:
             raise ValueError(f"algo.human_batch_share must be in (0, 1), "
                              f"got {self.human_batch_share}")
         check_positive("algo", self, ("proxy_value",))
+        if not (math.isfinite(self.preactivation_penalty) and self.preactivation_penalty >= 0):
+            raise ValueError(f"algo.preactivation_penalty must be a finite number >= 0, "
+                             f"got {self.preactivation_penalty}")
         check_positive("algo", self, ("lr_actor", "lr_critic", "policy_delay", "batch_size",
                                  "utd_ratio", "buffer_size", "sigma_anneal_frames", "tau"))
         if not 0 < self.gamma < 1:

@@ -61,10 +61,12 @@ class TwinCriticTD3Loss(TD3Loss):
     module's own), no TensorDict round trips, and the actor loss evaluates Q1 only (the
     parent evaluates both and uses the first). ``scripts/bench_learner.py`` measures it.
     ``reward_scale`` multiplies the env reward in the TD targets (1: TD3 as in the paper).
+    ``preactivation_penalty`` > 0 adds that times the mean squared pre-tanh actor output to
+    the actor loss (0: TD3 as in the paper).
     """
 
     def __init__(self, actor_network, qvalue_network, reward_scale: float = 1.0,
-                 **kwargs) -> None:
+                 preactivation_penalty: float = 0.0, **kwargs) -> None:
         if not isinstance(getattr(qvalue_network, "module", None), TFCCritic):
             raise TypeError("TwinCriticTD3Loss needs the TFC/CFC critic (hmrl.models."
                             "make_critic); use torchrl's TD3Loss for other critics")
@@ -73,6 +75,7 @@ class TwinCriticTD3Loss(TD3Loss):
             raise ValueError(f"TwinCriticTD3Loss reduces by the mean, got {self.reduction!r}")
         self._frozen = qvalue_network.module.mode == "reference_frozen"
         self.reward_scale = float(reward_scale)
+        self.preactivation_penalty = float(preactivation_penalty)
 
     def _flat(self, name: str) -> dict[str, torch.Tensor]:
         """``{"fc_state.weight": tensor, ...}`` of one parameter set, built once: the tensors
@@ -118,11 +121,19 @@ class TwinCriticTD3Loss(TD3Loss):
 
     def actor_loss(self, tensordict: TensorDictBase) -> tuple[torch.Tensor, dict]:
         state = self._state(tensordict)
-        action = self.actor_network.module(state)  # online parameters: the module's own
+        actor = self.actor_network.module  # online parameters: the module's own
+        if self.preactivation_penalty > 0:
+            pre = actor.preactivation(state)
+            action = torch.tanh(pre)
+        else:
+            action = actor(state)
         q1 = {k: v[0].detach() for k, v in
               self._flat("qvalue_network_params").items()}
         value = tfc_q_value(state, action, q1, self._frozen).squeeze(-1)
-        return -value.mean(), {"state_action_value_actor": value.detach()}
+        loss = -value.mean()
+        if self.preactivation_penalty > 0:
+            loss = loss + self.preactivation_penalty * pre.pow(2).mean()
+        return loss, {"state_action_value_actor": value.detach()}
 
 
 @dataclass
@@ -167,7 +178,8 @@ def make_td3(action_spec: TensorSpec, model: ModelConfig, algo: AlgoConfig,
         loss_class, extra = TwinCriticTD3Loss, {}
     loss = loss_class(
         actor, critic, action_spec=action_spec, num_qvalue_nets=2,
-        reward_scale=algo.reward_scale, **extra,
+        reward_scale=algo.reward_scale, preactivation_penalty=algo.preactivation_penalty,
+        **extra,
         policy_noise=algo.policy_noise, noise_clip=algo.noise_clip,
         loss_function=algo.loss_function, delay_actor=True, delay_qvalue=True,
     )
