@@ -19,7 +19,6 @@ import sys
 
 def main(argv: list[str] | None = None) -> None:
     import torch
-    from tensordict import TensorDict
 
     from hmrl.envs import make_env
     from hmrl.training.policy import load_actor
