@@ -119,6 +119,7 @@ def trap_events(trace: dict, window: int = 50, min_displacement: float = 0.2,
     ``back_and_forth`` (went further and came back); ``ltp_share``: the share of the window
     in which an LTP drove; ``bearing``: the mean |bearing| (rad, robot frame) of the target in
     force over the window."""
+    from hmrl.geometry import goal_polar
     from hmrl.metrics import stuck_flags
 
     pose = np.asarray(trace["pose"], float)
@@ -133,8 +134,7 @@ def trap_events(trace: dict, window: int = 50, min_displacement: float = 0.2,
         heading = np.unwrap(p[:, 2])
         kind = ("back_and_forth" if not inside
                 else "frozen" if heading.max() - heading.min() < turn else "turning")
-        bearing = np.arctan2(g[:, 1] - p[:, 1], g[:, 0] - p[:, 0]) - p[:, 2]
-        bearing = np.abs(np.angle(np.exp(1j * bearing)))
+        bearing = np.abs(goal_polar(p, g)[:, 1])
         events.append({"step": int(t + 1), "kind": kind,
                        "ltp_share": float(engaged[seg].mean()),
                        "bearing": float(bearing.mean())})

@@ -34,7 +34,7 @@ from tensordict.utils import NestedKey
 from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import Transform
 
-from hmrl.geometry import goal_polar
+from hmrl.geometry import goal_polar, wrap_angle
 from hmrl.ltp.candidates import (
     endpoints,
     gap_candidates,
@@ -277,8 +277,7 @@ class LTPGoal(Transform):
         [N]); a new point, a move or a turn re-anchors at ``pose`` [N, 3]."""
         cfg = self.config
         moved = torch.linalg.vector_norm(pose[:, :2] - self._anchor[:, :2], dim=-1)
-        turned = torch.remainder(pose[:, 2] - self._anchor[:, 2] + torch.pi,
-                                 2 * torch.pi) - torch.pi
+        turned = wrap_angle(pose[:, 2] - self._anchor[:, 2])
         still = same & (moved < cfg.freeze_distance) & (turned.abs() < cfg.freeze_turn)
         self._still = torch.where(still, self._still + 1, 0)
         self._anchor = torch.where(still[:, None], self._anchor, pose)

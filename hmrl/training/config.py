@@ -80,16 +80,14 @@ class AlgoConfig:
     def __post_init__(self) -> None:
         if self.objective not in ("td3", "pvp"):
             raise ValueError(f"algo.objective must be td3 or pvp, got {self.objective!r}")
-        if not (math.isfinite(self.reward_scale) and self.reward_scale >= 0):
-            raise ValueError(f"algo.reward_scale must be a finite number >= 0, "
-                             f"got {self.reward_scale}")
+        for name in ("reward_scale", "preactivation_penalty"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0):
+                raise ValueError(f"algo.{name} must be a finite number >= 0, got {value}")
         if not 0 < self.human_batch_share < 1:
             raise ValueError(f"algo.human_batch_share must be in (0, 1), "
                              f"got {self.human_batch_share}")
         check_positive("algo", self, ("proxy_value",))
-        if not (math.isfinite(self.preactivation_penalty) and self.preactivation_penalty >= 0):
-            raise ValueError(f"algo.preactivation_penalty must be a finite number >= 0, "
-                             f"got {self.preactivation_penalty}")
         check_positive("algo", self, ("lr_actor", "lr_critic", "policy_delay", "batch_size",
                                  "utd_ratio", "buffer_size", "sigma_anneal_frames", "tau"))
         if not 0 < self.gamma < 1:

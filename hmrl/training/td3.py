@@ -121,12 +121,9 @@ class TwinCriticTD3Loss(TD3Loss):
 
     def actor_loss(self, tensordict: TensorDictBase) -> tuple[torch.Tensor, dict]:
         state = self._state(tensordict)
-        actor = self.actor_network.module  # online parameters: the module's own
-        if self.preactivation_penalty > 0:
-            pre = actor.preactivation(state)
-            action = torch.tanh(pre)
-        else:
-            action = actor(state)
+        # online parameters: the module's own; tanh(preactivation) is its forward
+        pre = self.actor_network.module.preactivation(state)
+        action = torch.tanh(pre)
         q1 = {k: v[0].detach() for k, v in
               self._flat("qvalue_network_params").items()}
         value = tfc_q_value(state, action, q1, self._frozen).squeeze(-1)
