@@ -457,6 +457,38 @@ def test_progress_towards_the_goal_restarts_the_stall_count():
         LTPConfig(engage="sometimes")
 
 
+
+@pytest.mark.parametrize("still_steps", [0, 4])
+def test_standing_in_one_place_stalls_with_still_steps(still_steps):
+    """still_steps: turning in place for that many steps arms the LTPs long before
+    stall_steps of no progress would; once armed they stay armed when the robot drives off
+    (no longer still) until it makes new progress; 0 leaves the progress rule alone."""
+    arena = make_arena(half=6.0)
+    config = LTPConfig(engage="stalled", stall_steps=50, stall_progress=0.2,
+                       still_steps=still_steps, still_distance=0.1)
+    env, _ = ltp_env(arena, (-3.0, 0.0, 0.0), (4.0, 0.0), config=config)
+    td = env.reset()
+    armed = []
+    for _ in range(16):  # turning in place at 1 rad/s to face +y
+        td["action"] = torch.tensor([[-1.0, 1.0]])
+        td = env.step(td)["next"]
+        armed.append(bool(td["ltp", "armed"][0]))
+    assert td["pose"][0, :2].tolist() == pytest.approx([-3.0, 0.0], abs=1e-6)
+    if still_steps:
+        assert armed == [False] * 3 + [True] * 13
+    else:
+        assert not any(armed)
+    for _ in range(5):  # drives 0.5 m along +y: no longer still, no progress to the goal
+        td["action"] = torch.tensor([[1.0, 0.0]])
+        td = env.step(td)["next"]
+        assert bool(td["ltp", "armed"][0]) is bool(still_steps)
+    for _ in range(20):  # turns back and drives at the goal: new progress disarms them
+        td["action"] = torch.tensor([[1.0, -1.0]] if td["pose"][0, 2] > 0.05 else [[1.0, 0.0]])
+        td = env.step(td)["next"]
+    assert not td["ltp", "armed"].any()
+    with pytest.raises(ValueError, match="ltp.still_distance"):
+        LTPConfig(still_distance=0.0)
+
 # walls 1.7 m ahead: just beyond the 1.5 m of a free close-range sector, so its point lies
 # 0.2 m from the wall. A 0.9 m door (y 0.5 .. 1.4); an inside corner; a dead end 2.4 m wide.
 NEAR_DOOR = [((1.7, -20), (1.7, 0.5)), ((1.7, 1.4), (1.7, 20)), ((8, -6), (8, 6))]

@@ -33,6 +33,8 @@ engage: always                    # always (Algorithm 2) | stalled: only once th
 stall_steps: 50                   # steps without stall_progress m of new progress before LTPs engage
 stall_progress: 0.2               # m
 stall_release: true               # stalled: LTPs stop at the next new progress (false: stay on)
+still_steps: 0                    # > 0 (stalled): also stalled once the robot stayed within
+still_distance: 0.1               #   still_distance m of one place for that many steps (off)
 goal_distance: euclidean          # d_g: euclidean (Eq. 8) | revealed: path length on the map the lidar revealed
 map_size: 24.0                    # m: side of the revealed-map grid, centred on robot and goal at reset
 map_resolution: 0.2               # m per cell

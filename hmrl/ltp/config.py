@@ -40,7 +40,10 @@ class LTPConfig:
     does not) or ``stalled`` (LTPs drive only after the robot has failed to get
     ``stall_progress`` m closer to the global goal than ever before in this episode for
     ``stall_steps`` consecutive steps; with ``stall_release`` until the robot next gets that
-    much nearer than ever, else for the rest of the episode). The memory is built and shown
+    much nearer than ever, else for the rest of the episode). ``still_steps`` > 0 (stalled
+    only): the robot also counts as stalled once it has stayed within ``still_distance`` m of
+    one place for that many consecutive steps (turning in place counts as staying), and LTPs
+    then drive until the same next new progress (0: off). The memory is built and shown
     either way; a human choice drives in both.
 
     d_g (Eq. 8): ``goal_distance`` = ``euclidean`` (the paper: straight line to the goal) or
@@ -84,6 +87,8 @@ class LTPConfig:
     stall_steps: int = 50
     stall_progress: float = 0.2
     stall_release: bool = True
+    still_steps: int = 0
+    still_distance: float = 0.1
     goal_distance: str = "euclidean"
     map_size: float = 24.0
     map_resolution: float = 0.2
@@ -95,12 +100,13 @@ class LTPConfig:
                     "sector_stride", "depth", "capacity", "dedup_radius", "reach_radius",
                     "step_budget", "obstacle_radius", "top_k", "opening_offset", "stall_steps",
                     "stall_progress", "map_size", "map_resolution", "map_replan_every",
-                    "freeze_distance", "freeze_turn")
+                    "freeze_distance", "freeze_turn", "still_distance")
         for name in positive:
             if not getattr(self, name) > 0:
                 raise ValueError(f"ltp.{name} must be > 0, got {getattr(self, name)}")
         for name in ("obstacle_clearance", "direct_distance", "corridor", "w1", "w2",
-                     "near_distance", "switch_margin", "map_inflation", "freeze_steps"):
+                     "near_distance", "switch_margin", "map_inflation", "freeze_steps",
+                     "still_steps"):
             if getattr(self, name) < 0:
                 raise ValueError(f"ltp.{name} must be >= 0, got {getattr(self, name)}")
         if self.gap_target not in ("edge_midpoint", "opening"):

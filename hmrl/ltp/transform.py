@@ -54,7 +54,7 @@ _OUT = ("candidates", "scores", "shown", "selected", "engaged", "armed", "count"
 #: per-robot decision state besides the two memories (attributes ``_<name>``)
 _DECISION_STATE = ("selected", "steps_on", "human", "shown", "shown_ok", "best", "since",
                    "armed", "seen", "origin", "field", "has_field", "field_age", "map_changed",
-                   "anchor", "still")
+                   "anchor", "still", "rest_anchor", "rest")
 
 
 class LTPGoal(Transform):
@@ -122,6 +122,9 @@ class LTPGoal(Transform):
         self._best = torch.full((n,), torch.inf)
         self._since = torch.zeros(n, dtype=torch.int64)
         self._armed = torch.zeros(n, dtype=torch.bool)
+        # still_steps: where the robot has stayed (x, y) and for how many steps
+        self._rest_anchor = torch.zeros(n, 2)
+        self._rest = torch.zeros(n, dtype=torch.int64)
         # the revealed map (goal_distance=revealed; empty grids otherwise): returns seen, the
         # grid's world corner (NaN until the first update), the path field to the goal
         side = self._map_side()
@@ -201,7 +204,7 @@ class LTPGoal(Transform):
         alive[alive.clone()] = mem.valid[rows[alive], self._human[alive]]
         # 4. scores, the top k, and the decision
         to_goal = torch.linalg.vector_norm(goal - pose[:, :2], dim=-1)
-        self._armed = self._stalled(to_goal)
+        self._armed = self._stalled(to_goal, pose)
         d_g = self._map_goal_distance(pose, goal, hits, hit_ok) \
             if cfg.goal_distance == "revealed" else None
         scores = ltp_scores(mem.xy, pose, goal, mem.near_obstacle, cfg.w1, cfg.w2,
@@ -282,9 +285,10 @@ class LTPGoal(Transform):
         self._still = torch.where(still, self._still + 1, 0)
         self._anchor = torch.where(still[:, None], self._anchor, pose)
 
-    def _stalled(self, to_goal: torch.Tensor) -> torch.Tensor:
-        """Updates the progress record with this step's goal distance ``to_goal`` [N] (m);
-        True where LTPs may drive this step (every robot with ``engage=always``)."""
+    def _stalled(self, to_goal: torch.Tensor, pose: torch.Tensor) -> torch.Tensor:
+        """Updates the progress record with this step's goal distance ``to_goal`` [N] (m)
+        and, with ``still_steps``, the rest record with the pose [N, 3]; True where LTPs may
+        drive this step (every robot with ``engage=always``)."""
         cfg = self.config
         if cfg.engage == "always":  # no bookkeeping on the hot path when it decides nothing
             return torch.ones_like(self._armed)
@@ -292,6 +296,14 @@ class LTPGoal(Transform):
         self._best = torch.where(improved, to_goal, self._best)
         self._since = torch.where(improved, 0, self._since + 1)
         stalled = self._since >= cfg.stall_steps
+        if cfg.still_steps > 0:  # standing (or turning) in one place stalls as well
+            moved = torch.linalg.vector_norm(pose[:, :2] - self._rest_anchor, dim=-1)
+            rest = moved < cfg.still_distance
+            self._rest = torch.where(rest, self._rest + 1, 0)
+            self._rest_anchor = torch.where(rest[:, None], self._rest_anchor, pose[:, :2])
+            # once armed it stays armed until new progress (the robot that starts moving
+            # after standing still is no longer still, and must not fall back to the goal)
+            stalled = stalled | (self._rest >= cfg.still_steps) | (self._armed & ~improved)
         return stalled if cfg.stall_release else self._armed | stalled
 
     def _write(self, td: TensorDictBase, out: dict) -> TensorDictBase:
