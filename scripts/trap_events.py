@@ -5,8 +5,9 @@ and system, counts the times trapped (runs of the local-optimum flag: >= 50 step
 < 0.2 m displacement) and what the robot did in the 50 steps before each
 (:func:`hmrl.ltp.diagnosis.trap_events`): ``frozen`` (stayed put, heading within 1 rad),
 ``turning`` (stayed put, turned more), ``back_and_forth`` (left and came back); how many of
-them had an LTP driving for at least half the window; and the median |bearing| of the target
-in force. Prints a markdown table (``--write FILE --block NAME`` puts it between
+them had an LTP driving for at least half the window; the median |bearing| of the target
+in force; and how many the robot escaped (it got 1 m away from where it was flagged within
+the next 50 steps, 5 s: a slow turn-round, not a robot held in a local optimum). Prints a markdown table (``--write FILE --block NAME`` puts it between
 ``<!-- NAME:start -->`` and ``<!-- NAME:end -->``).
 
 Run: ``python scripts/trap_events.py LABEL=DIR[,DIR...] [LABEL=DIR ...]
@@ -45,8 +46,9 @@ def _row(label: str, family: str, folders: list[Path]) -> str | None:
     kinds = " | ".join(share(lambda e, k=k: e["kind"] == k) for k in TRAP_KINDS)
     ltp = share(lambda e: e["ltp_share"] >= 0.5)
     bearing = f"{np.median([e['bearing'] for e in events]):.2f}" if n else ""
+    escaped = share(lambda e: e["escaped"])
     return (f"| {family} | {label} | {episodes} | {100 * n / episodes:.1f} | {kinds} | {ltp} | "
-            f"{bearing} |")
+            f"{bearing} | {escaped} |")
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -66,8 +68,9 @@ def main(argv: list[str] | None = None) -> None:
             raise SystemExit(f"error: {item!r} is not LABEL=DIR[,DIR...]")
         runs.append((label, [Path(d) for d in dirs.split(",")]))
     lines = ["| family | system | episodes | times trapped / 100 ep | frozen % | turning % | "
-             "back and forth % | LTP drove >= half the window % | median target bearing rad |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "back and forth % | LTP drove >= half the window % | median target bearing rad | "
+             "escaped within 5 s % |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for family in args.families:
         for label, folders in runs:
             row = _row(label, family, folders)

@@ -97,6 +97,13 @@ def test_trap_events_tell_frozen_from_turning_and_back_and_forth():
     assert event["step"] == 50 and event["kind"] == "frozen"
     assert event["ltp_share"] == pytest.approx(40 / 51)
     assert event["bearing"] == pytest.approx(math.pi / 2)
+    assert not event["escaped"]  # still there when the episode ends
+    leaves = still.copy()
+    leaves[55:, 0] = 0.3 * np.arange(1, 7)  # drives off: 1.2 m from where it was flagged
+    assert [e["escaped"] for e in trap_events({"pose": leaves, "target": target,
+                                               "engaged": engaged})] == [True]
+    assert [e["escaped"] for e in trap_events({"pose": leaves, "target": target,
+                                               "engaged": engaged}, escape=2.0)] == [False]
     turning = still.copy()
     turning[:, 2] = 0.05 * np.arange(steps + 1)  # 2.5 rad over the window, in place
     assert [e["kind"] for e in trap_events({"pose": turning, "target": target,

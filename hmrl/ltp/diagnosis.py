@@ -110,7 +110,7 @@ TRAP_KINDS = ("frozen", "turning", "back_and_forth")
 
 
 def trap_events(trace: dict, window: int = 50, min_displacement: float = 0.2,
-                turn: float = 1.0) -> list[dict]:
+                turn: float = 1.0, escape: float = 1.0) -> list[dict]:
     """Each time an episode got trapped (a run of the local-optimum flag, recomputed from the
     poses with :func:`hmrl.metrics.stuck_flags`), what happened in the ``window`` steps
     before it was first flagged: ``kind`` is ``frozen`` (the robot stayed within
@@ -118,7 +118,9 @@ def trap_events(trace: dict, window: int = 50, min_displacement: float = 0.2,
     ``turn`` rad), ``turning`` (stayed within that distance, turned more) or
     ``back_and_forth`` (went further and came back); ``ltp_share``: the share of the window
     in which an LTP drove; ``bearing``: the mean |bearing| (rad, robot frame) of the target in
-    force over the window."""
+    force over the window; ``escaped``: the robot got ``escape`` m away from where it was
+    flagged within the next ``window`` steps (it turned round and left, rather than staying
+    held or creeping just past the threshold and being flagged again)."""
     from hmrl.geometry import goal_polar
     from hmrl.metrics import stuck_flags
 
@@ -135,7 +137,10 @@ def trap_events(trace: dict, window: int = 50, min_displacement: float = 0.2,
         kind = ("back_and_forth" if not inside
                 else "frozen" if heading.max() - heading.min() < turn else "turning")
         bearing = np.abs(goal_polar(p, g)[:, 1])
+        after = pose[t + 1:t + 2 + window, :2]
         events.append({"step": int(t + 1), "kind": kind,
                        "ltp_share": float(engaged[seg].mean()),
-                       "bearing": float(bearing.mean())})
+                       "bearing": float(bearing.mean()),
+                       "escaped": bool(np.linalg.norm(after - after[0], axis=-1).max()
+                                       >= escape)})
     return events
