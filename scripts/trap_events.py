@@ -7,8 +7,9 @@ and system, counts the times trapped (runs of the local-optimum flag: >= 50 step
 ``turning`` (stayed put, turned more), ``back_and_forth`` (left and came back); how many of
 them had an LTP driving for at least half the window; the median |bearing| of the target
 in force; and how many the robot escaped (it got 1 m away from where it was flagged within
-the next 50 steps, 5 s: a slow turn-round, not a robot held in a local optimum). Prints a markdown table (``--write FILE --block NAME`` puts it between
-``<!-- NAME:start -->`` and ``<!-- NAME:end -->``).
+the next 50 steps, 5 s: a slow turn-round, not a robot held in a local optimum). Prints a
+markdown table (``--write FILE --block NAME`` puts it between ``<!-- NAME:start -->`` and
+``<!-- NAME:end -->``).
 
 Run: ``python scripts/trap_events.py LABEL=DIR[,DIR...] [LABEL=DIR ...]
 [--families cul_de_sac rooms ...] [--write docs/ltp.md --block trap_events]``
