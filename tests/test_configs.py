@@ -73,3 +73,20 @@ def test_list_values_are_checked_item_by_item():
         from_dict(RunConfig, {"model": {"actor_widths": [1.5, 2]}})
     with pytest.raises(ConfigError, match="model.critic_widths must be a list of 2"):
         from_dict(RunConfig, {"model": {"critic_widths": [10]}})
+
+
+def test_algorithm_2_on_the_families_and_its_control_differ_only_in_the_ltps():
+    """ltp_drl_train_mixed continues the whole H-MCDM learner of the same seed on env=mixed
+    with hmrl's LTP defaults in the training stack; drl_train_mixed is the same without LTPs."""
+    from hmrl.experiment import compose as compose_run
+
+    alg2 = compose_run(["experiment=ltp_drl_train_mixed", "seed=2"])
+    control = compose_run(["experiment=drl_train_mixed", "seed=2"])
+    tuned = compose_run(["ltp=tuned"]).ltp
+    assert alg2.train.init_from == "outputs/hmcdm_retrain/seed2/checkpoints/last.pt"
+    assert alg2.env.scenario.family == "mixed" and alg2.fusion.mode == "none"
+    assert alg2.ltp == tuned and not control.ltp.enabled
+    assert (alg2.train.total_frames, alg2.algo.sigma_init, alg2.algo.init_random_frames) == (
+        100_000, 0.1, 0)
+    assert to_dict(alg2) | {"ltp": None, "name": None} == to_dict(control) | {
+        "ltp": None, "name": None}
