@@ -1,4 +1,4 @@
-# hmrl's LTP defaults: the paper's LTP settings (Table 1) with five changes, each chosen by an
+# hmrl's LTP defaults: the paper's LTP settings (Table 1) with six changes, each chosen by an
 # experiment on scenarios disjoint from the reported ones (docs/results.md):
 # - the weights swapped towards the goal (w1 = 0.7, w2 = 1.3): on evaluation scenarios 0-199 of
 #   env=trap_field Table 1's w1 = 1.3, w2 = 0.7 made the robot wander and collide ("Choosing
@@ -16,7 +16,13 @@
 #   1 s (at w_max = 1 rad/s it could have turned twice that) counts as unreachable. Most times
 #   trapped with LTPs were the policy standing still facing a point to its side or behind
 #   ("What trapped means with LTPs", docs/ltp.md); 10 steps did better than 20 on the
-#   tuning range, 5 (0.5 s) would give up on a robot turning at full rate.
+#   tuning range, 5 (0.5 s) would give up on a robot turning at full rate;
+# - still_steps: 10: a robot that has stayed within 0.1 m of one place for 1 s (turning in
+#   place included) counts as stalled at once, without waiting the 25 steps of no progress:
+#   with those 25 steps, a turn-round in a dead end (pi at 1 rad/s: 31 steps) was counted as
+#   trapped by the paper's 50-step rule; on the tuning range times trapped fell by 23-45 % in
+#   cul-de-sacs, rooms and office at equal success (stall_steps 15 instead: less so;
+#   docs/ltp.md, "Standing still counts as a stall").
 # The default of ltp_drl and hmdrl; ltp=paper is Table 1 (LTPs always engaged).
 defaults:
   - paper
@@ -29,3 +35,4 @@ pull_back: true
 obstacle_clearance: 0.5
 goal_distance: revealed
 freeze_steps: 10
+still_steps: 10
