@@ -122,8 +122,9 @@ class LTPGoal(Transform):
         self._best = torch.full((n,), torch.inf)
         self._since = torch.zeros(n, dtype=torch.int64)
         self._armed = torch.zeros(n, dtype=torch.bool)
-        # still_steps: where the robot has stayed (x, y) and for how many steps
-        self._rest_anchor = torch.zeros(n, 2)
+        # still_steps: where the robot has stayed (x, y; NaN until the first update) and for
+        # how many steps
+        self._rest_anchor = torch.full((n, 2), torch.nan)
         self._rest = torch.zeros(n, dtype=torch.int64)
         # the revealed map (goal_distance=revealed; empty grids otherwise): returns seen, the
         # grid's world corner (NaN until the first update), the path field to the goal
