@@ -1,0 +1,9 @@
+- experiment=hmdrl
+- eval.checkpoint=outputs/hmcdm_retrain/seed0/actor.pt
+- bench.families=[cul_de_sac,rooms,office,clutter,maze]
+- bench.episodes=200
+- bench.epochs=4
+- bench.trajectories=0
+- seed=0
+- eval.trace=true
+- name=hmdrl
