@@ -51,14 +51,22 @@ class Stack:
 
     def policy(self, machine: Callable[[TensorDictBase], TensorDictBase] | None):
         """The behaviour policy over ``machine`` (a_m): ``machine`` itself without a human,
-        else an :class:`~hmrl.human.HMCDMPolicy` (``machine=None`` for the Human strategy)."""
+        else an :class:`~hmrl.human.HMCDMPolicy` (``machine=None`` for the Human strategy);
+        with LTP turning (``ltp.turn_angle > 0``) wrapped in :class:`~hmrl.ltp.TurnInPlace`,
+        so the turn is what the env executes and a collector stores."""
         if self.human is None:
             if machine is None:
                 raise ValueError("a stack without a human needs a machine policy")
-            return machine
-        from hmrl.human import HMCDMPolicy
+            policy = machine
+        else:
+            from hmrl.human import HMCDMPolicy
 
-        return HMCDMPolicy(machine, self.human, self.fusion)
+            policy = HMCDMPolicy(machine, self.human, self.fusion)
+        if self.ltp is not None and self.ltp.config.turn_angle > 0:
+            from hmrl.ltp import TurnInPlace
+
+            policy = TurnInPlace(policy, turn_key=(self.ltp.prefix, "turn"))
+        return policy
 
     def state_dict(self) -> dict:
         """The env's run state: base env (episodes, scenarios, RNGs) and every transform's

@@ -728,3 +728,96 @@ def test_the_sensor_map_chooser_works_without_the_true_geometry(monkeypatch):
     oracle_td["action"] = torch.tensor([[-1.0, 0.0]])
     with pytest.raises(AssertionError, match="read the true arena"):
         oracle_env.step(oracle_td)
+
+
+def test_turn_update_starts_keeps_and_ends_a_turn_by_hand():
+    """The turn-in-place rule on five hand-set robots: it starts only where an LTP drives,
+    the robot has rested long enough and the point is far enough off the heading; it keeps
+    its direction, ends within stop_angle, after the goal takes over or at a new target,
+    and each target gets one turn."""
+    from hmrl.ltp import turn_update
+
+    kw = {"start_angle": 1.0, "stop_angle": 0.3, "start_steps": 5}
+    zero = torch.zeros(5)
+    no = torch.zeros(5, dtype=torch.bool)
+    bearing = torch.tensor([-2.0, 2.0, 2.0, 0.5, 2.0])
+    resting = torch.tensor([5, 5, 4, 9, 9])
+    engaged = torch.tensor([True, True, True, True, False])
+    turning, turned = turn_update(zero, no, bearing, resting, engaged, no, **kw)
+    # right turn; left turn; not rested enough; point ahead enough; the goal drives
+    assert turning.tolist() == [-1.0, 1.0, 0.0, 0.0, 0.0]
+    assert turned.tolist() == [True, True, False, False, False]
+    # near +-pi the bearing flips sign: the turn keeps its direction; within 0.3 rad it ends
+    turning, turned = turn_update(turning, turned, torch.tensor([3.1, 0.29, 2.0, 0.5, 2.0]),
+                                  resting + 1, engaged, no, **kw)
+    assert turning.tolist() == [-1.0, 0.0, 1.0, 0.0, 0.0]
+    # robot 1 has had its turn for this target: no second one while it rests
+    turning, turned = turn_update(turning, turned, torch.tensor([3.1, 2.0, 2.0, 0.5, 2.0]),
+                                  resting + 2, engaged, no, **kw)
+    assert turning.tolist() == [-1.0, 0.0, 1.0, 0.0, 0.0]
+    # a new target for robot 1 allows another turn; the goal taking over ends robot 2's
+    engaged = torch.tensor([True, True, False, True, False])
+    new = torch.tensor([False, True, False, False, False])
+    turning, turned = turn_update(turning, turned, torch.tensor([3.1, 2.0, 2.0, 0.5, 2.0]),
+                                  resting + 3, engaged, new, **kw)
+    assert turning.tolist() == [-1.0, 1.0, 0.0, 0.0, 0.0]
+    assert turned.tolist() == [True, True, False, False, False]
+
+
+def test_a_robot_at_a_wall_turns_in_place_towards_its_point_and_hands_back():
+    """A robot facing a wall 0.9 m ahead, the goal behind it, a policy that stands still:
+    with turn_angle the behaviour policy turns it in place (v = 0) towards the LTP in force
+    until that point is within turn_stop ahead, then the policy's own action is executed
+    again; with turn_angle = 0 nothing turns and ("ltp", "turn") stays 0."""
+    from hmrl.ltp import TurnInPlace
+
+    arena = make_arena(boxes=[(1.0, 0.0, 0.1, 3.0, 0.0)], half=6.0)
+    still = ConstantPolicy((-1.0, 0.0))
+    for angle in (0.0, 1.0):
+        config = LTPConfig(enabled=True, turn_angle=angle, turn_stop=0.3, turn_steps=3)
+        env, _ = ltp_env(arena, (0.0, 0.0, 0.0), (-5.0, 0.0), config=config)
+        policy = TurnInPlace(still) if angle else still
+        out = env.rollout(30, policy, auto_reset=False, tensordict=env.reset())
+        turn = out["next", "ltp", "turn"][0, :, 0]
+        action = out["action"][0]
+        pose = out["next", "pose"][0]
+        assert torch.equal(pose[:, :2], torch.zeros(30, 2))  # v = 0 throughout
+        if not angle:
+            assert not turn.any() and float(pose[-1, 2]) == 0.0
+            continue
+        assert out["next", "ltp", "engaged"][0].all()
+        on = (turn != 0).nonzero().flatten()
+        # rests for 3 steps (the reset's update counts as the first), then turns left
+        assert on[0] == 2 and turn[on].eq(1.0).all()
+        assert torch.equal(on, torch.arange(2, int(on[-1]) + 1))  # one unbroken turn
+        # the executed action is the turn where one was commanded at the step before
+        assert action[3:int(on[-1]) + 2].tolist() == [[-1.0, 1.0]] * (int(on[-1]) - 1)
+        assert action[int(on[-1]) + 2:].eq(torch.tensor([-1.0, 0.0])).all()
+        bearing = out["next", "nav", "goal_polar"][0, :, 1]
+        assert abs(float(bearing[-1])) < 0.3 and float(pose[-1, 2]) > 0.9
+    with pytest.raises(ValueError, match="turn_angle"):
+        LTPConfig(turn_angle=0.2, turn_stop=0.3)
+
+
+def test_turn_in_place_refuses_an_env_without_the_turn_command():
+    from hmrl.ltp import TurnInPlace
+
+    policy = TurnInPlace(ConstantPolicy((0.0, 0.0)))
+    from tensordict import TensorDict
+
+    with pytest.raises(KeyError, match="turn_angle > 0"):
+        policy(TensorDict({"observation": torch.zeros(1, 24)}, batch_size=[1]))
+
+
+def test_the_stack_wraps_the_behaviour_policy_only_when_ltps_turn():
+    from hmrl.ltp import TurnInPlace
+    from hmrl.stack import build_stack
+
+    machine = ConstantPolicy((0.0, 0.0))
+    for angle, wrapped in ((0.0, False), (1.0, True)):
+        stack = build_stack(2, ltp=LTPConfig(enabled=True, turn_angle=angle), seed=0)
+        policy = stack.policy(machine)
+        assert isinstance(policy, TurnInPlace) is wrapped
+        td = policy(stack.env.reset())
+        assert td["action"].shape == (2, 2) and td["ltp", "turn"].shape == (2, 1)
+        stack.close()

@@ -35,6 +35,9 @@ stall_progress: 0.2               # m
 stall_release: true               # stalled: LTPs stop at the next new progress (false: stay on)
 still_steps: 0                    # > 0 (stalled): also stalled once the robot stayed within
 still_distance: 0.1               #   still_distance m of one place for that many steps (off)
+turn_angle: 0.0                   # > 0 rad: turn in place towards an LTP this far off the heading
+turn_stop: 0.3                    #   once the robot rested turn_steps steps, until within
+turn_steps: 5                     #   turn_stop rad ahead (a rotate recovery; not in the paper: off)
 goal_distance: euclidean          # d_g: euclidean (Eq. 8) | revealed: path length on the map the lidar revealed
 map_size: 24.0                    # m: side of the revealed-map grid, centred on robot and goal at reset
 map_resolution: 0.2               # m per cell

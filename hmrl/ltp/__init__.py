@@ -1,5 +1,6 @@
 """Local target points (paper Sec. 3.2): candidates from the scan, the SLTP memory, the
-heuristic of Eqs. (6)-(8), and the :class:`LTPGoal` transform that substitutes the goal."""
+heuristic of Eqs. (6)-(8), the :class:`LTPGoal` transform that substitutes the goal, and
+:class:`TurnInPlace`, the optional turn towards a point to the side or behind."""
 
 from hmrl.ltp.candidates import (
     endpoints,
@@ -13,11 +14,13 @@ from hmrl.ltp.config import LTPConfig
 from hmrl.ltp.heuristic import goal_in_sight, ltp_scores, rank_candidates
 from hmrl.ltp.memory import LTPMemory, insert_points, within
 from hmrl.ltp.transform import LTPGoal, add_ltp
+from hmrl.ltp.turning import TurnInPlace, turn_update
 
 __all__ = [
     "LTPConfig",
     "LTPGoal",
     "LTPMemory",
+    "TurnInPlace",
     "add_ltp",
     "endpoints",
     "gap_candidates",
@@ -29,5 +32,6 @@ __all__ = [
     "rank_candidates",
     "sector_candidates",
     "sector_windows",
+    "turn_update",
     "within",
 ]

@@ -46,6 +46,13 @@ class LTPConfig:
     then drive until the same next new progress (0: off). The memory is built and shown
     either way; a human choice drives in both.
 
+    Turning in place (:mod:`hmrl.ltp.turning`): ``turn_angle`` > 0: once the robot has stayed
+    within ``still_distance`` m of one place for ``turn_steps`` steps while an LTP drives
+    that lies more than ``turn_angle`` rad off its heading, ``("ltp", "turn")`` commands a
+    turn in place towards it until it is within ``turn_stop`` rad ahead (one turn per
+    selected point; the behaviour policy executes it, :class:`~hmrl.ltp.TurnInPlace`);
+    0: off, as the paper.
+
     d_g (Eq. 8): ``goal_distance`` = ``euclidean`` (the paper: straight line to the goal) or
     ``revealed`` (the shortest path on the map the lidar has revealed in this episode,
     :mod:`hmrl.ltp.revealed`): a square grid of side ``map_size`` m and cells of
@@ -89,6 +96,9 @@ class LTPConfig:
     stall_release: bool = True
     still_steps: int = 0
     still_distance: float = 0.1
+    turn_angle: float = 0.0
+    turn_stop: float = 0.3
+    turn_steps: int = 5
     goal_distance: str = "euclidean"
     map_size: float = 24.0
     map_resolution: float = 0.2
@@ -100,13 +110,14 @@ class LTPConfig:
                     "sector_stride", "depth", "capacity", "dedup_radius", "reach_radius",
                     "step_budget", "obstacle_radius", "top_k", "opening_offset", "stall_steps",
                     "stall_progress", "map_size", "map_resolution", "map_replan_every",
-                    "freeze_distance", "freeze_turn", "still_distance")
+                    "freeze_distance", "freeze_turn", "still_distance", "turn_stop",
+                    "turn_steps")
         for name in positive:
             if not getattr(self, name) > 0:
                 raise ValueError(f"ltp.{name} must be > 0, got {getattr(self, name)}")
         for name in ("obstacle_clearance", "direct_distance", "corridor", "w1", "w2",
                      "near_distance", "switch_margin", "map_inflation", "freeze_steps",
-                     "still_steps"):
+                     "still_steps", "turn_angle"):
             if getattr(self, name) < 0:
                 raise ValueError(f"ltp.{name} must be >= 0, got {getattr(self, name)}")
         if self.gap_target not in ("edge_midpoint", "opening"):
@@ -121,6 +132,9 @@ class LTPConfig:
             raise ValueError(f"ltp.map_size / ltp.map_resolution = "
                              f"{self.map_size / self.map_resolution:.0f} cells per side is "
                              f"too many (at most 1000)")
+        if self.turn_angle > 0 and not self.turn_stop < self.turn_angle <= math.pi:
+            raise ValueError(f"ltp.turn_angle must lie in (ltp.turn_stop, pi] = "
+                             f"({self.turn_stop}, pi], got {self.turn_angle}")
         if self.top_k > self.capacity:
             raise ValueError(f"ltp.top_k ({self.top_k}) exceeds ltp.capacity ({self.capacity})")
         if self.close_angle > math.pi or self.far_angle > math.pi:

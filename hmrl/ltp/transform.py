@@ -17,8 +17,9 @@ may drive (always with ``engage=always``; after a stall with ``stalled``), ``("l
 "count")`` ``[N, 1]`` points stored, ``("ltp", "human")`` ``[N, 1]`` lambda_h (a human
 choice is in force), ``("ltp",
 "override")`` ``[N, 1]`` that choice differs from argmin H, ``("ltp", "pressed")`` ``[N, 1]``
-a key press took effect this step, and ``("ltp",
-"global_goal_polar")`` ``[N, 2]`` the untouched goal.
+a key press took effect this step, ``("ltp", "turn")`` ``[N, 1]`` the turn in place
+commanded towards the target (-1 / 0 / +1; always 0 unless ``turn_angle > 0``,
+:mod:`hmrl.ltp.turning`), and ``("ltp", "global_goal_polar")`` ``[N, 2]`` the untouched goal.
 
 Human choice: an integer ``choice_key`` (default ``("human", "ltp_choice")``, -1 = none) in
 the action TensorDict selects the candidate shown as that number at the previous step; it
@@ -46,15 +47,16 @@ from hmrl.ltp.config import LTPConfig
 from hmrl.ltp.heuristic import goal_in_sight, ltp_scores, rank_candidates
 from hmrl.ltp.memory import LTPMemory, insert_points, nearest_distance, within
 from hmrl.ltp.revealed import grid_cells, mark_returns, path_field, path_goal_distance
+from hmrl.ltp.turning import turn_update
 
 __all__ = ["LTPGoal", "add_ltp"]
 
 _OUT = ("candidates", "scores", "shown", "selected", "engaged", "armed", "count", "human",
-        "override", "pressed", "global_goal_polar")
+        "override", "pressed", "turn", "global_goal_polar")
 #: per-robot decision state besides the two memories (attributes ``_<name>``)
 _DECISION_STATE = ("selected", "steps_on", "human", "shown", "shown_ok", "best", "since",
                    "armed", "seen", "origin", "field", "has_field", "field_age", "map_changed",
-                   "anchor", "still", "rest_anchor", "rest")
+                   "anchor", "still", "rest_anchor", "rest", "turning", "turned")
 
 
 class LTPGoal(Transform):
@@ -126,6 +128,10 @@ class LTPGoal(Transform):
         # how many steps
         self._rest_anchor = torch.full((n, 2), torch.nan)
         self._rest = torch.zeros(n, dtype=torch.int64)
+        # turn_angle: the turn in place in progress (-1 / 0 / +1) and whether the target in
+        # force has had its turn
+        self._turning = torch.zeros(n)
+        self._turned = torch.zeros(n, dtype=torch.bool)
         # the revealed map (goal_distance=revealed; empty grids otherwise): returns seen, the
         # grid's world corner (NaN until the first update), the path field to the goal
         side = self._map_side()
@@ -205,7 +211,9 @@ class LTPGoal(Transform):
         alive[alive.clone()] = mem.valid[rows[alive], self._human[alive]]
         # 4. scores, the top k, and the decision
         to_goal = torch.linalg.vector_norm(goal - pose[:, :2], dim=-1)
-        self._armed = self._stalled(to_goal, pose)
+        if cfg.still_steps > 0 or cfg.turn_angle > 0:
+            self._track_rest(pose)
+        self._armed = self._stalled(to_goal)
         d_g = self._map_goal_distance(pose, goal, hits, hit_ok) \
             if cfg.goal_distance == "revealed" else None
         scores = ltp_scores(mem.xy, pose, goal, mem.near_obstacle, cfg.w1, cfg.w2,
@@ -232,6 +240,12 @@ class LTPGoal(Transform):
         self._selected = chosen
         self._shown, self._shown_ok = index, ok
         shown_scores = torch.where(ok, torch.gather(scores, 1, index), torch.inf)
+        polar = goal_polar(pose, target)
+        if cfg.turn_angle > 0:
+            self._turning, self._turned = turn_update(
+                self._turning, self._turned, polar[:, 1], self._rest, chosen >= 0, ~same,
+                start_angle=cfg.turn_angle, stop_angle=cfg.turn_stop,
+                start_steps=cfg.turn_steps)
         return {
             "candidates": torch.gather(mem.xy, 1, index[..., None].expand(n, cfg.top_k, 2)),
             "scores": shown_scores,
@@ -243,7 +257,8 @@ class LTPGoal(Transform):
             "human": alive[:, None],
             "override": (alive & (self._human != best))[:, None],
             "pressed": pressed[:, None],
-            "goal_polar": goal_polar(pose, target),
+            "turn": self._turning[:, None].clone(),
+            "goal_polar": polar,
         }
 
     def _map_goal_distance(self, pose: torch.Tensor, goal: torch.Tensor, hits: torch.Tensor,
@@ -286,10 +301,19 @@ class LTPGoal(Transform):
         self._still = torch.where(still, self._still + 1, 0)
         self._anchor = torch.where(still[:, None], self._anchor, pose)
 
-    def _stalled(self, to_goal: torch.Tensor, pose: torch.Tensor) -> torch.Tensor:
-        """Updates the progress record with this step's goal distance ``to_goal`` [N] (m)
-        and, with ``still_steps``, the rest record with the pose [N, 3]; True where LTPs may
-        drive this step (every robot with ``engage=always``)."""
+    def _track_rest(self, pose: torch.Tensor) -> None:
+        """Counts the steps the robot has stayed within ``still_distance`` m of one place
+        (turning in place included) from the pose [N, 3]; moving farther re-anchors there."""
+        cfg = self.config
+        moved = torch.linalg.vector_norm(pose[:, :2] - self._rest_anchor, dim=-1)
+        rest = moved < cfg.still_distance
+        self._rest = torch.where(rest, self._rest + 1, 0)
+        self._rest_anchor = torch.where(rest[:, None], self._rest_anchor, pose[:, :2])
+
+    def _stalled(self, to_goal: torch.Tensor) -> torch.Tensor:
+        """Updates the progress record with this step's goal distance ``to_goal`` [N] (m);
+        True where LTPs may drive this step (every robot with ``engage=always``); with
+        ``still_steps``, also where the rest record (:meth:`_track_rest`) is that long."""
         cfg = self.config
         if cfg.engage == "always":  # no bookkeeping on the hot path when it decides nothing
             return torch.ones_like(self._armed)
@@ -298,10 +322,6 @@ class LTPGoal(Transform):
         self._since = torch.where(improved, 0, self._since + 1)
         stalled = self._since >= cfg.stall_steps
         if cfg.still_steps > 0:  # standing (or turning) in one place stalls as well
-            moved = torch.linalg.vector_norm(pose[:, :2] - self._rest_anchor, dim=-1)
-            rest = moved < cfg.still_distance
-            self._rest = torch.where(rest, self._rest + 1, 0)
-            self._rest_anchor = torch.where(rest[:, None], self._rest_anchor, pose[:, :2])
             # once armed it stays armed until new progress (the robot that starts moving
             # after standing still is no longer still, and must not fall back to the goal)
             stalled = stalled | (self._rest >= cfg.still_steps) | (self._armed & ~improved)
@@ -396,6 +416,7 @@ class LTPGoal(Transform):
         self._merge_state(saved, torch.ones(n, dtype=torch.bool))
         self._out = {k: v.clone() for k, v in state["out"].items()}
         self._out.setdefault("armed", self._armed[:, None].clone())  # saved before it existed
+        self._out.setdefault("turn", self._turning[:, None].clone())
 
     def transform_observation_spec(self, observation_spec: Composite) -> Composite:
         n, k = observation_spec.shape[0], self.config.top_k
@@ -407,7 +428,7 @@ class LTPGoal(Transform):
             armed=Categorical(2, **boolean),
             count=Bounded(0, self.config.capacity, shape=(n, 1), dtype=torch.int64),
             human=Categorical(2, **boolean), override=Categorical(2, **boolean),
-            pressed=Categorical(2, **boolean),
+            pressed=Categorical(2, **boolean), turn=Bounded(-1.0, 1.0, shape=(n, 1)),
             global_goal_polar=Unbounded(shape=(n, 2)), shape=(n,))
         return observation_spec
 
