@@ -821,3 +821,31 @@ def test_the_stack_wraps_the_behaviour_policy_only_when_ltps_turn():
         td = policy(stack.env.reset())
         assert td["action"].shape == (2, 2) and td["ltp", "turn"].shape == (2, 1)
         stack.close()
+
+
+def test_sweep_is_clear_only_where_the_turn_shows_no_near_seen_cell():
+    """One seen cell 0.3 m behind-left of a robot facing +x (bearing ~2.4 rad): a left turn
+    of pi brings it into view, a right turn of 1 rad does not, one of pi does; a cell as near
+    but ahead is in view already, and one 1.5 m behind is not near."""
+    from hmrl.ltp import sweep_is_clear
+
+    res, origin, pose = 0.2, torch.tensor([-3.0, -3.0]), torch.tensor([0.1, 0.1, 0.0])
+
+    def grid(*points):
+        seen = torch.zeros(30, 30, dtype=torch.bool)
+        for x, y in points:
+            seen[int((y + 3.0) // res), int((x + 3.0) // res)] = True
+        return seen
+
+    behind_left = grid((-0.1, 0.3))  # cell centre (-0.1, 0.3): 0.28 m away, 2.36 rad
+    assert not sweep_is_clear(behind_left, origin, res, pose, +1.0, math.pi, 0.35)
+    assert sweep_is_clear(behind_left, origin, res, pose, -1.0, 1.0, 0.35)
+    assert not sweep_is_clear(behind_left, origin, res, pose, -1.0, math.pi, 0.35)
+    ahead = grid((0.3, 0.1))
+    assert sweep_is_clear(ahead, origin, res, pose, +1.0, math.pi, 0.35)
+    far_behind = grid((-1.4, 0.1))
+    assert sweep_is_clear(far_behind, origin, res, pose, +1.0, math.pi, 0.35)
+    assert sweep_is_clear(torch.zeros(30, 30, dtype=torch.bool), origin, res, pose, 1.0,
+                          math.pi, 0.35)
+    with pytest.raises(ValueError, match="goal_distance=revealed"):
+        LTPConfig(turn_angle=1.0, turn_clearance=0.35)

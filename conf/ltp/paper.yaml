@@ -38,6 +38,7 @@ still_distance: 0.1               #   still_distance m of one place for that man
 turn_angle: 0.0                   # > 0 rad: turn in place towards an LTP this far off the heading
 turn_stop: 0.3                    #   once the robot rested turn_steps steps, until within
 turn_steps: 5                     #   turn_stop rad ahead (a rotate recovery; not in the paper: off)
+turn_clearance: 0.0               # > 0 m (revealed map): no turn that brings a seen cell this near into view
 goal_distance: euclidean          # d_g: euclidean (Eq. 8) | revealed: path length on the map the lidar revealed
 map_size: 24.0                    # m: side of the revealed-map grid, centred on robot and goal at reset
 map_resolution: 0.2               # m per cell

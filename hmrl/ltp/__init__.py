@@ -14,7 +14,7 @@ from hmrl.ltp.config import LTPConfig
 from hmrl.ltp.heuristic import goal_in_sight, ltp_scores, rank_candidates
 from hmrl.ltp.memory import LTPMemory, insert_points, within
 from hmrl.ltp.transform import LTPGoal, add_ltp
-from hmrl.ltp.turning import TurnInPlace, turn_update
+from hmrl.ltp.turning import TurnInPlace, sweep_is_clear, turn_update
 
 __all__ = [
     "LTPConfig",
@@ -32,6 +32,7 @@ __all__ = [
     "rank_candidates",
     "sector_candidates",
     "sector_windows",
+    "sweep_is_clear",
     "turn_update",
     "within",
 ]

@@ -51,7 +51,9 @@ class LTPConfig:
     that lies more than ``turn_angle`` rad off its heading, ``("ltp", "turn")`` commands a
     turn in place towards it until it is within ``turn_stop`` rad ahead (one turn per
     selected point; the behaviour policy executes it, :class:`~hmrl.ltp.TurnInPlace`);
-    0: off, as the paper.
+    0: off, as the paper. ``turn_clearance`` > 0 (needs ``goal_distance: revealed``): no turn
+    where the revealed map has a cell that the turn brings into the lidar's view and that may
+    be nearer than that many m (:func:`~hmrl.ltp.turning.sweep_is_clear`).
 
     d_g (Eq. 8): ``goal_distance`` = ``euclidean`` (the paper: straight line to the goal) or
     ``revealed`` (the shortest path on the map the lidar has revealed in this episode,
@@ -99,6 +101,7 @@ class LTPConfig:
     turn_angle: float = 0.0
     turn_stop: float = 0.3
     turn_steps: int = 5
+    turn_clearance: float = 0.0
     goal_distance: str = "euclidean"
     map_size: float = 24.0
     map_resolution: float = 0.2
@@ -117,7 +120,7 @@ class LTPConfig:
                 raise ValueError(f"ltp.{name} must be > 0, got {getattr(self, name)}")
         for name in ("obstacle_clearance", "direct_distance", "corridor", "w1", "w2",
                      "near_distance", "switch_margin", "map_inflation", "freeze_steps",
-                     "still_steps", "turn_angle"):
+                     "still_steps", "turn_angle", "turn_clearance"):
             if getattr(self, name) < 0:
                 raise ValueError(f"ltp.{name} must be >= 0, got {getattr(self, name)}")
         if self.gap_target not in ("edge_midpoint", "opening"):
@@ -135,6 +138,9 @@ class LTPConfig:
         if self.turn_angle > 0 and not self.turn_stop < self.turn_angle <= math.pi:
             raise ValueError(f"ltp.turn_angle must lie in (ltp.turn_stop, pi] = "
                              f"({self.turn_stop}, pi], got {self.turn_angle}")
+        if self.turn_clearance > 0 and self.goal_distance != "revealed":
+            raise ValueError("ltp.turn_clearance needs ltp.goal_distance=revealed (the map of "
+                             "returns that the check reads)")
         if self.top_k > self.capacity:
             raise ValueError(f"ltp.top_k ({self.top_k}) exceeds ltp.capacity ({self.capacity})")
         if self.close_angle > math.pi or self.far_angle > math.pi:

@@ -47,7 +47,7 @@ from hmrl.ltp.config import LTPConfig
 from hmrl.ltp.heuristic import goal_in_sight, ltp_scores, rank_candidates
 from hmrl.ltp.memory import LTPMemory, insert_points, nearest_distance, within
 from hmrl.ltp.revealed import grid_cells, mark_returns, path_field, path_goal_distance
-from hmrl.ltp.turning import turn_update
+from hmrl.ltp.turning import sweep_is_clear, turn_update
 
 __all__ = ["LTPGoal", "add_ltp"]
 
@@ -242,10 +242,17 @@ class LTPGoal(Transform):
         shown_scores = torch.where(ok, torch.gather(scores, 1, index), torch.inf)
         polar = goal_polar(pose, target)
         if cfg.turn_angle > 0:
+            before = self._turning
             self._turning, self._turned = turn_update(
-                self._turning, self._turned, polar[:, 1], self._rest, chosen >= 0, ~same,
+                before, self._turned, polar[:, 1], self._rest, chosen >= 0, ~same,
                 start_angle=cfg.turn_angle, stop_angle=cfg.turn_stop,
                 start_steps=cfg.turn_steps)
+            if cfg.turn_clearance > 0:  # a turn that would show a near wall does not start
+                for i in ((before == 0) & (self._turning != 0)).nonzero().flatten().tolist():
+                    if not sweep_is_clear(self._seen[i], self._origin[i], cfg.map_resolution,
+                                          pose[i], float(self._turning[i]),
+                                          float(polar[i, 1].abs()), cfg.turn_clearance):
+                        self._turning[i] = 0.0
         return {
             "candidates": torch.gather(mem.xy, 1, index[..., None].expand(n, cfg.top_k, 2)),
             "scores": shown_scores,

@@ -9,6 +9,12 @@ does the same for LTPs: once the robot has stood within ``still_distance`` of on
 its heading, it turns in place towards the point (the shorter way) until the point is within
 ``turn_stop`` rad ahead, then the policy drives again. One turn per selected point.
 
+A turn sweeps the lidar's 180-degree view over what was behind the robot; the paper's rule
+ends the episode as a collision once any return is nearer than 0.35 m, so with
+``turn_clearance`` > 0 a turn does not start where the revealed map (the returns seen in the
+episode, ``goal_distance: revealed``) has a cell that the sweep brings into view and that may
+lie nearer than that (:func:`sweep_is_clear`).
+
 Two parts: :func:`turn_update`, the pure rule (tensors in, tensors out), used by
 :class:`~hmrl.ltp.LTPGoal`, which writes the command to ``("ltp", "turn")`` (-1 right, +1
 left, 0 none); and :class:`TurnInPlace`, the behaviour-policy wrapper that turns that command
@@ -18,6 +24,7 @@ behaviour policy, not in an env transform, so a collector stores the action the 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import torch
@@ -25,7 +32,7 @@ from tensordict import TensorDictBase
 from tensordict.nn import TensorDictModuleBase
 from tensordict.utils import NestedKey
 
-__all__ = ["TurnInPlace", "turn_update"]
+__all__ = ["TurnInPlace", "sweep_is_clear", "turn_update"]
 
 
 def turn_update(turning: torch.Tensor, turned: torch.Tensor, bearing: torch.Tensor,
@@ -51,6 +58,35 @@ def turn_update(turning: torch.Tensor, turned: torch.Tensor, bearing: torch.Tens
         & (bearing.abs() > start_angle)
     turning = torch.where(start, torch.sign(bearing).to(turning.dtype), turning)
     return turning, turned | start
+
+
+def sweep_is_clear(seen: torch.Tensor, origin: torch.Tensor, resolution: float,
+                   pose: torch.Tensor, direction: float, sweep: float, clearance: float) -> bool:
+    """Whether turning in place by ``sweep`` rad (``direction`` +1 counter-clockwise, -1
+    clockwise) from ``pose`` ``[3]`` (world frame: x, y m, heading rad) brings no seen cell
+    into a 180-degree view that may hold a return nearer than ``clearance`` m.
+
+    ``seen`` ``[S, S]`` (bool) is one robot's revealed map with world corner ``origin`` ``[2]``
+    and cells of ``resolution`` m (:mod:`hmrl.ltp.revealed`). A cell enters the view when its
+    bearing from the robot lies beyond the view's edge (pi/2) by at most ``sweep`` on the side
+    turned to; it may hold a return nearer than its centre by up to half a cell diagonal.
+    """
+    side = seen.shape[-1]
+    reach = int(math.ceil(clearance / resolution)) + 1
+    col, row = (torch.floor((pose[:2] - origin) / resolution)).long().tolist()
+    r0, c0 = max(0, row - reach), max(0, col - reach)
+    window = seen[r0:min(side, row + reach + 1), c0:min(side, col + reach + 1)]
+    cells = window.nonzero()
+    if not len(cells):
+        return True
+    centres = origin + (cells.flip(-1) + torch.tensor([c0, r0]) + 0.5).to(origin.dtype) \
+        * resolution
+    offset = centres - pose[:2]
+    near = torch.linalg.vector_norm(offset, dim=-1) - resolution / math.sqrt(2) < clearance
+    bearing = torch.atan2(offset[:, 1], offset[:, 0]) - pose[2]
+    beyond = torch.remainder(direction * bearing - math.pi / 2, 2 * math.pi)
+    entering = (beyond > 0) & (beyond <= sweep)
+    return not bool((near & entering).any())
 
 
 class TurnInPlace(TensorDictModuleBase):
