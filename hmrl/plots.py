@@ -341,8 +341,9 @@ def suite_success(rows, out: str | Path) -> tuple[Path, Path]:
             mean, low, high = (100 * v for v in row.success)
             xs.append(i + (k - (len(systems) - 1) / 2) * width)
             means.append(mean)
-            errs[0].append(mean - low)
-            errs[1].append(high - mean)
+            # a Wilson bound at 0 or 100 % can round past the mean: bars take no negative error
+            errs[0].append(max(0.0, mean - low))
+            errs[1].append(max(0.0, high - mean))
         ax.bar(xs, means, width, yerr=np.array(errs), capsize=2, label=system)
     ax.set_xticks(range(len(families)))
     ax.set_xticklabels(families, rotation=20)

@@ -299,3 +299,15 @@ def test_curve_table_gives_success_costs_and_what_reaching_80_percent_took(tmp_p
     assert lines[5].startswith("|  |  | 30,000 | 88 [")
     with pytest.raises(ValueError, match="no evals.csv"):
         curve_table(tmp_path, ["pvp"])
+
+
+def test_suite_bars_accept_an_interval_that_rounds_past_a_100_percent_mean(tmp_path):
+    """A family solved in every episode: the Wilson bound can sit a rounding error below the
+    mean; the bar chart must still draw (matplotlib refuses negative error bars)."""
+    from hmrl.plots import suite_success
+    from hmrl.reporting import Row
+
+    rows = [Row("a", "clutter", 1, 100, (1.0, 0.963, 1.0 - 1e-12), "episodes", 0.0, 0.0),
+            Row("a", "maze", 1, 100, (0.0, 1e-12, 0.037), "episodes", 0.0, 0.0)]
+    png, svg = suite_success(rows, tmp_path / "bars")
+    assert png.stat().st_size > 0 and svg.is_file()
