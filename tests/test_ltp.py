@@ -849,3 +849,24 @@ def test_sweep_is_clear_only_where_the_turn_shows_no_near_seen_cell():
                           math.pi, 0.35)
     with pytest.raises(ValueError, match="goal_distance=revealed"):
         LTPConfig(turn_angle=1.0, turn_clearance=0.35)
+
+
+def test_a_blocked_turn_does_not_start_and_its_target_is_given_up():
+    """turn_clearance on the transform's own revealed map: a seen cell 0.3 m behind-left
+    blocks a left turn of 2 rad; the turn does not start and the target counts as
+    unreachable (spent step budget) at the next update, so another point is selected; with
+    nothing seen behind the turn starts."""
+    arena = make_arena(half=6.0)
+    config = LTPConfig(enabled=True, turn_angle=1.5, turn_clearance=0.35,
+                       goal_distance="revealed")
+    env, ltp = ltp_env(arena, (0.1, 0.1, 0.0), (4.0, 0.0), config=config)
+    env.reset()
+    pose = torch.tensor([[0.1, 0.1, 0.0]])
+    ltp._turning[0] = 1.0
+    ltp._clear_turns(pose, torch.tensor([2.0]), torch.tensor([True]))
+    assert float(ltp._turning[0]) == 1.0 and int(ltp._steps_on[0]) < config.step_budget
+    res, origin = config.map_resolution, ltp._origin[0]
+    col, row = torch.floor((torch.tensor([-0.1, 0.3]) - origin) / res).long().tolist()
+    ltp._seen[0, row, col] = True
+    ltp._clear_turns(pose, torch.tensor([2.0]), torch.tensor([True]))
+    assert float(ltp._turning[0]) == 0.0 and int(ltp._steps_on[0]) == config.step_budget

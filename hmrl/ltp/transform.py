@@ -247,12 +247,8 @@ class LTPGoal(Transform):
                 before, self._turned, polar[:, 1], self._rest, chosen >= 0, ~same,
                 start_angle=cfg.turn_angle, stop_angle=cfg.turn_stop,
                 start_steps=cfg.turn_steps)
-            if cfg.turn_clearance > 0:  # a turn that would show a near wall does not start
-                for i in ((before == 0) & (self._turning != 0)).nonzero().flatten().tolist():
-                    if not sweep_is_clear(self._seen[i], self._origin[i], cfg.map_resolution,
-                                          pose[i], float(self._turning[i]),
-                                          float(polar[i, 1].abs()), cfg.turn_clearance):
-                        self._turning[i] = 0.0
+            if cfg.turn_clearance > 0:
+                self._clear_turns(pose, polar[:, 1], (before == 0) & (self._turning != 0))
         return {
             "candidates": torch.gather(mem.xy, 1, index[..., None].expand(n, cfg.top_k, 2)),
             "scores": shown_scores,
@@ -307,6 +303,21 @@ class LTPGoal(Transform):
         still = same & (moved < cfg.freeze_distance) & (turned.abs() < cfg.freeze_turn)
         self._still = torch.where(still, self._still + 1, 0)
         self._anchor = torch.where(still[:, None], self._anchor, pose)
+
+    def _clear_turns(self, pose: torch.Tensor, bearing: torch.Tensor, started: torch.Tensor
+                     ) -> None:
+        """A turn that starts (``started`` [N]) and would bring a near seen cell into view
+        (:func:`~hmrl.ltp.turning.sweep_is_clear`) does not start, and its target counts as
+        unreachable at the next update (like a spent step budget), so another is chosen.
+        Turning the long way round would not help: every cell the short turn shows lies in
+        the view the robot has once it faces the target."""
+        cfg = self.config
+        for i in started.nonzero().flatten().tolist():
+            if not sweep_is_clear(self._seen[i], self._origin[i], cfg.map_resolution, pose[i],
+                                  float(self._turning[i]), abs(float(bearing[i])),
+                                  cfg.turn_clearance):
+                self._turning[i] = 0.0
+                self._steps_on[i] = cfg.step_budget
 
     def _track_rest(self, pose: torch.Tensor) -> None:
         """Counts the steps the robot has stayed within ``still_distance`` m of one place
