@@ -1,4 +1,4 @@
-# hmrl's LTP defaults: the paper's LTP settings (Table 1) with six changes, each chosen by an
+# hmrl's LTP defaults: the paper's LTP settings (Table 1) with seven changes, each chosen by an
 # experiment on scenarios disjoint from the reported ones (docs/results.md):
 # - the weights swapped towards the goal (w1 = 0.7, w2 = 1.3): on evaluation scenarios 0-199 of
 #   env=trap_field Table 1's w1 = 1.3, w2 = 0.7 made the robot wander and collide ("Choosing
@@ -22,7 +22,15 @@
 #   with those 25 steps, a turn-round in a dead end (pi at 1 rad/s: 31 steps) was counted as
 #   trapped by the paper's 50-step rule; on the tuning range times trapped fell by 23-45 % in
 #   cul-de-sacs, rooms and office at equal success (stall_steps 15 instead: less so;
-#   docs/ltp.md, "Standing still counts as a stall").
+#   docs/ltp.md, "Standing still counts as a stall");
+# - turn_angle: 1.5: a robot that has stood still for turn_steps (0.5 s) while its LTP lies
+#   1.5 rad or more off its heading (at the edge of the 180-degree lidar view or behind it)
+#   turns in place towards it (a rotate recovery, hmrl.ltp.turning): the policies dithered
+#   beside such points instead of turning round. On the tuning range: cul-de-sacs +8.3
+#   points (+3 / +7 / +15 by policy), collisions there 12.3 -> 5.3 %, the other families
+#   within -2.3..+1.0; 1.0 rad did less in the cul-de-sacs (+6.0) and counted more times
+#   trapped; the sweep check turn_clearance (no turn that brings a near seen cell into view)
+#   lost most of the rescue (docs/ltp.md, "Turning round towards a point behind").
 # The default of ltp_drl and hmdrl; ltp=paper is Table 1 (LTPs always engaged).
 defaults:
   - paper
@@ -36,3 +44,4 @@ obstacle_clearance: 0.5
 goal_distance: revealed
 freeze_steps: 10
 still_steps: 10
+turn_angle: 1.5
