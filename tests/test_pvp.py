@@ -86,11 +86,13 @@ def test_pvp_loss_is_reward_free_td_plus_the_proxy_term():
 
 
 def test_pvp_updates_learn_the_proxy_values_on_takeovers():
-    algo = AlgoConfig(objective="pvp", reward_scale=0.0, lr_critic=3e-3, gamma=0.5)
+    # a high critic rate: 100 updates reach what 300 at 3e-3 did (q ~ +0.8 / -0.8), in a third
+    # of the time
+    algo = AlgoConfig(objective="pvp", reward_scale=0.0, lr_critic=1e-2, gamma=0.5)
     torch.manual_seed(0)
     td3 = make_td3(SPEC, SMALL, algo)
     batch = _batch([True] * 16 + [False] * 16)
-    for _ in range(300):
+    for _ in range(100):
         td3_update(td3, batch, policy_delay=2)
     params = td3.loss._flat("qvalue_network_params")
     from hmrl.models.networks import tfc_q_value
