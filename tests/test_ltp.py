@@ -870,3 +870,26 @@ def test_a_blocked_turn_does_not_start_and_its_target_is_given_up():
     ltp._seen[0, row, col] = True
     ltp._clear_turns(pose, torch.tensor([2.0]), torch.tensor([True]))
     assert float(ltp._turning[0]) == 0.0 and int(ltp._steps_on[0]) == config.step_budget
+
+
+def test_a_collector_stores_the_turn_that_the_env_executed():
+    """Algorithm 2 learns from what was executed: with TurnInPlace as the behaviour policy a
+    TorchRL collector stores the turn (-1, +-1) wherever the observation commanded one, and
+    the robot's heading moved by exactly those turns."""
+    from torchrl.collectors import Collector
+
+    from hmrl.ltp import TurnInPlace
+
+    arena = make_arena(boxes=[(1.0, 0.0, 0.1, 3.0, 0.0)], half=6.0)
+    config = LTPConfig(enabled=True, turn_angle=1.0, turn_stop=0.3, turn_steps=3)
+    env, _ = ltp_env(arena, (0.0, 0.0, 0.0), (-5.0, 0.0), config=config)
+    collector = Collector(env, TurnInPlace(ConstantPolicy((-1.0, 0.0))), frames_per_batch=20,
+                          total_frames=20, auto_register_policy_transforms=False)
+    batch = next(iter(collector))
+    collector.shutdown()
+    turn, action = batch["ltp", "turn"][0, :, 0], batch["action"][0]
+    assert turn.abs().sum() >= 5
+    expected = torch.stack((-torch.ones(20), torch.where(turn != 0, turn, 0.0)), -1)
+    assert torch.equal(action, expected)
+    heading = float(batch["next", "pose"][0, -1, 2])
+    assert heading == pytest.approx(0.1 * float(turn.sum()), abs=1e-5)  # w_max 1, dt 0.1
