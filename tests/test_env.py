@@ -244,15 +244,6 @@ def test_importing_hmrl_and_its_reporting_is_cheap():
     assert out.stdout.strip() == "[]"
 
 
-def test_importing_hmrl_prints_no_pybullet_banner():
-    import subprocess
-    import sys
-
-    out = subprocess.run([sys.executable, "-c", "import hmrl.envs.world"], capture_output=True,
-                         text=True, check=True)
-    assert "pybullet build time" not in out.stderr + out.stdout
-
-
 def test_a_closed_env_says_so():
     from hmrl.envs import LidarNavEnv
 

@@ -163,7 +163,8 @@ def test_human_only_evaluation_uses_the_operator():
 
 def test_console_scripts_train_and_evaluate(tmp_path, monkeypatch, capsys):
     """The installed ``hmrl-train`` script in a subprocess (the console script is what is under
-    test), then ``hmrl-eval``'s entry point in-process on what it wrote."""
+    test; a fresh process also shows that importing hmrl prints no pybullet build banner),
+    then ``hmrl-eval``'s entry point in-process on what it wrote."""
     import subprocess
 
     from hmrl.cli import eval_main
@@ -175,6 +176,7 @@ def test_console_scripts_train_and_evaluate(tmp_path, monkeypatch, capsys):
                          capture_output=True, text=True, env=env, timeout=120, cwd=tmp_path)
     assert out.returncode == 0, out.stderr[-2000:]
     assert json.loads(out.stdout.strip().splitlines()[-1])["frames"] == 400
+    assert "pybullet build time" not in out.stdout + out.stderr
     monkeypatch.setattr(sys, "argv", [
         "hmrl-eval", f"eval.checkpoint={run_dir}/actor.pt", "eval.epochs=1",
         "eval.episodes_per_epoch=3", "eval.num_robots=3", f"eval.out_dir={tmp_path / 'eval'}",
