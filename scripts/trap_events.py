@@ -11,8 +11,13 @@ the next 50 steps, 5 s: a slow turn-round, not a robot held in a local optimum).
 markdown table (``--write FILE --block NAME`` puts it between ``<!-- NAME:start -->`` and
 ``<!-- NAME:end -->``).
 
+``--collisions`` prints another table instead: per family and system, the episodes that
+ended in a collision and how many of them ended turning in place
+(:func:`hmrl.ltp.diagnosis.ends_turning_in_place`: < 0.1 m moved, > 0.3 rad turned over the
+last 5 steps).
+
 Run: ``python scripts/trap_events.py LABEL=DIR[,DIR...] [LABEL=DIR ...]
-[--families cul_de_sac rooms ...] [--write docs/ltp.md --block trap_events]``
+[--families cul_de_sac rooms ...] [--collisions] [--write docs/ltp.md --block trap_events]``
 (several folders per label: one per training seed, pooled).
 """
 
@@ -52,6 +57,27 @@ def _row(label: str, family: str, folders: list[Path]) -> str | None:
             f"{bearing} | {escaped} |")
 
 
+def _collision_row(label: str, family: str, folders: list[Path]) -> str | None:
+    from hmrl.evaluation import read_traces
+    from hmrl.ltp.diagnosis import ends_turning_in_place
+    from hmrl.reporting import read_csv
+
+    episodes = collisions = turning = 0
+    for folder in folders:
+        path = folder / f"eval_{family}" / "traces.npz"
+        if not path.exists():
+            raise SystemExit(f"error: {path} missing: evaluate with eval.trace=true")
+        rows = read_csv(folder / f"eval_{family}" / "episodes.csv")
+        for row, trace in zip(rows, read_traces(path), strict=True):
+            episodes += 1
+            if row["outcome"] == "collision":
+                collisions += 1
+                turning += ends_turning_in_place(trace)
+    if not episodes:
+        return None
+    return f"| {family} | {label} | {episodes} | {collisions} | {turning} |"
+
+
 def main(argv: list[str] | None = None) -> None:
     from hmrl.reporting import write_between_markers
 
@@ -59,6 +85,8 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("runs", nargs="+", help="LABEL=DIR[,DIR...]")
     parser.add_argument("--families", nargs="+",
                         default=["cul_de_sac", "rooms", "office", "clutter", "maze"])
+    parser.add_argument("--collisions", action="store_true",
+                        help="count the collisions that ended turning in place instead")
     parser.add_argument("--write", type=Path)
     parser.add_argument("--block", default="trap_events")
     args = parser.parse_args(argv)
@@ -68,13 +96,19 @@ def main(argv: list[str] | None = None) -> None:
         if not sep or not dirs:
             raise SystemExit(f"error: {item!r} is not LABEL=DIR[,DIR...]")
         runs.append((label, [Path(d) for d in dirs.split(",")]))
-    lines = ["| family | system | episodes | times trapped / 100 ep | frozen % | turning % | "
-             "back and forth % | LTP drove >= half the window % | median target bearing rad | "
-             "escaped within 5 s % |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    if args.collisions:
+        lines = ["| family | system | episodes | collisions | of them turning in place |",
+                 "|---|---|---|---|---|"]
+        make_row = _collision_row
+    else:
+        lines = ["| family | system | episodes | times trapped / 100 ep | frozen % | "
+                 "turning % | back and forth % | LTP drove >= half the window % | "
+                 "median target bearing rad | escaped within 5 s % |",
+                 "|---|---|---|---|---|---|---|---|---|---|"]
+        make_row = _row
     for family in args.families:
         for label, folders in runs:
-            row = _row(label, family, folders)
+            row = make_row(label, family, folders)
             if row:
                 lines.append(row)
     table = "\n".join(lines)

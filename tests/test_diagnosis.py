@@ -116,3 +116,20 @@ def test_trap_events_tell_frozen_from_turning_and_back_and_forth():
     moving = still.copy()
     moving[:, 0] = 0.05 * np.arange(steps + 1)
     assert trap_events({"pose": moving, "target": target, "engaged": engaged}) == []
+
+
+def test_ends_turning_in_place_by_hand():
+    """The last 5 steps: standing and turning 0.5 rad (across +-pi) is a turn in place;
+    driving 0.3 m, or standing without turning, is not; too short a trace is not."""
+    from hmrl.ltp.diagnosis import ends_turning_in_place
+
+    def trace(xs, headings):
+        return {"pose": np.stack([np.asarray(xs, float), np.zeros(len(xs)),
+                                  np.asarray(headings, float)], -1)}
+
+    spin = trace([1.0] * 8, [3.0, 3.0, 3.0, 3.1, -3.1, -3.0, -2.9, -2.78])
+    assert ends_turning_in_place(spin)
+    drive = trace([0.0, 0.0, 0.0, 0.1, 0.15, 0.2, 0.25, 0.3], [0, 0, 0, 0.1, 0.2, 0.3, 0.4, 0.5])
+    assert not ends_turning_in_place(drive)
+    assert not ends_turning_in_place(trace([1.0] * 8, [0.0] * 8))
+    assert not ends_turning_in_place(trace([1.0] * 3, [0.0, 1.0, 2.0]))

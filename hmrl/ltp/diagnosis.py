@@ -32,8 +32,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["MECHANISMS", "TRAP_KINDS", "classify_failure", "segment_clearance",
-           "target_returns", "trap_events"]
+__all__ = ["MECHANISMS", "TRAP_KINDS", "classify_failure", "ends_turning_in_place",
+           "segment_clearance", "target_returns", "trap_events"]
 
 MECHANISMS = ("target_at_obstacle", "line_clips_obstacle", "ltp_other", "goal_drove",
               "target_oscillation", "trapped", "too_slow")
@@ -144,3 +144,20 @@ def trap_events(trace: dict, window: int = 50, min_displacement: float = 0.2,
                        "escaped": bool(np.linalg.norm(after - after[0], axis=-1).max()
                                        >= escape)})
     return events
+
+
+def ends_turning_in_place(trace: dict, steps: int = 5, moved: float = 0.1,
+                          turned: float = 0.3) -> bool:
+    """Whether an episode's last ``steps`` steps were a turn in place: the robot moved less
+    than ``moved`` m and turned more than ``turned`` rad (wrapped) between the pose
+    ``steps`` steps before the end and the last one. On a collision this tells the paper's
+    sensor rule (a wall nearer than 0.35 m coming into the 180-degree view) from driving
+    into something."""
+    from hmrl.geometry import wrap_angle
+
+    pose = np.asarray(trace["pose"], float)
+    if len(pose) <= steps:
+        return False
+    first, last = pose[-1 - steps], pose[-1]
+    return bool(np.linalg.norm(last[:2] - first[:2]) < moved
+                and abs(wrap_angle(last[2] - first[2])) > turned)

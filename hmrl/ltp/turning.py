@@ -71,9 +71,12 @@ def sweep_is_clear(seen: torch.Tensor, origin: torch.Tensor, resolution: float,
     bearing from the robot lies beyond the view's edge (pi/2) by at most ``sweep`` on the side
     turned to; it may hold a return nearer than its centre by up to half a cell diagonal.
     """
+    from hmrl.ltp.revealed import grid_cells
+
     side = seen.shape[-1]
     reach = int(math.ceil(clearance / resolution)) + 1
-    col, row = (torch.floor((pose[:2] - origin) / resolution)).long().tolist()
+    rows, cols, _ = grid_cells(pose[None, None, :2], origin[None], resolution, side)
+    row, col = int(rows), int(cols)
     r0, c0 = max(0, row - reach), max(0, col - reach)
     window = seen[r0:min(side, row + reach + 1), c0:min(side, col + reach + 1)]
     cells = window.nonzero()
