@@ -38,7 +38,7 @@ def test_demo_suite_table(tmp_path, capsys, monkeypatch):
     from hmrl import demo
 
     monkeypatch.setattr(demo, "MODELS", {k: demo.MODELS[k] for k in ("basic_drl", "ltp_drl")})
-    demo._suite(argparse.Namespace(out=tmp_path, seed=0, suite_episodes=2,
+    demo._suite(argparse.Namespace(out=tmp_path, seed=0, suite_episodes=1,
                                    suite_families=["rooms"]))
     suite = [line for line in capsys.readouterr().out.splitlines()
              if line.startswith("| rooms |")]

@@ -177,14 +177,17 @@ def test_seed_curves_average_on_shared_frames_and_seed_plot_shows_each_seed(tmp_
     fake_eval(tmp_path / "b_seed0/eval_trap", [s, s, s, s])
     png, svg = seed_success(tmp_path, ["a", "b"], tmp_path / "seeds")
     assert png.stat().st_size > 5000 and b"<svg" in svg.read_bytes()[:500]
-    out = subprocess.run([sys.executable, str(ROOT / "scripts/plot.py"), "epochs",
-                          f"a={tmp_path}/a_seed*/eval_trap", "--out", str(tmp_path / "ep")],
-                         capture_output=True, text=True)
-    assert out.returncode == 0, out.stderr
-    missing = subprocess.run([sys.executable, str(ROOT / "scripts/plot.py"), "epochs",
-                              f"a={tmp_path}/nope*/eval_trap", "--out", str(tmp_path / "x")],
-                             capture_output=True, text=True)
-    assert missing.returncode != 0 and "no such folder" in missing.stderr
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("plot_script", ROOT / "scripts/plot.py")
+    plot_script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(plot_script)  # in-process: the script's logic is under test
+    assert plot_script.main(["epochs", f"a={tmp_path}/a_seed*/eval_trap",
+                             "--out", str(tmp_path / "ep")]) == 0
+    assert (tmp_path / "ep.png").is_file() and (tmp_path / "ep.svg").is_file()
+    with pytest.raises(SystemExit) as stop:
+        plot_script.main(["epochs", f"a={tmp_path}/nope*/eval_trap", "--out", str(tmp_path / "x")])
+    assert "no such folder" in str(stop.value.code)  # SystemExit(message): exit status 1
 
 
 def test_training_table_reads_summaries_and_logs(tmp_path):

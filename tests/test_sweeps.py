@@ -40,22 +40,36 @@ def test_default_launcher_is_local_joblib():
     assert cfg.hydra.launcher.n_jobs == 2
 
 
-def test_a_failing_sweep_job_keeps_the_others_and_says_why(tmp_path):
-    bin_dir = Path(sys.executable).parent
+def _run_cli(main, argv: list[str], monkeypatch, capsys, cwd: Path) -> tuple[int, str]:
+    """An hmrl console script's ``main`` in this process (the console-script wrappers
+    themselves run in a subprocess in tests/test_training.py): exit code and stderr."""
+    monkeypatch.setattr(sys, "argv", argv)
+    monkeypatch.chdir(cwd)
+    monkeypatch.setenv("RL_WARNINGS", "0")
+    capsys.readouterr()
+    try:
+        main()
+        code = 0
+    except SystemExit as stop:
+        code = stop.code if isinstance(stop.code, int) else 1
+    return code, capsys.readouterr().err
+
+
+def test_a_failing_sweep_job_keeps_the_others_and_says_why(tmp_path, monkeypatch, capsys):
+    from hmrl.cli import train_main
+
     sweep = tmp_path / "sweep"
-    out = subprocess.run(
-        [str(bin_dir / "hmrl-train"), "-m", *TINY, "algo.tau=0.005,7", "hydra/launcher=basic",
-         f"hydra.sweep.dir={sweep}"],
-        capture_output=True, text=True, timeout=300, cwd=tmp_path,
-        env={"RL_WARNINGS": "0", "PATH": str(bin_dir)})
-    assert out.returncode == 1, out.stderr[-2000:]
+    code, err = _run_cli(train_main, ["hmrl-train", "-m", *TINY, "algo.tau=0.005,7",
+                                      "hydra/launcher=basic", f"hydra.sweep.dir={sweep}"],
+                         monkeypatch, capsys, tmp_path)
+    assert code == 1, err[-2000:]
     report = json.loads((sweep / "sweep_report.json").read_text())
     assert report["jobs"] == 2 and len(report["failed"]) == 1
     failed = report["failed"][0]
     assert "algo.tau=7" in failed["overrides"] and "tau" in failed["error"]
     ok = [d for d in sweep.iterdir() if d.is_dir() and not (d / "FAILED.txt").exists()]
     assert len(ok) == 1 and (ok[0] / "actor.pt").exists()
-    assert "failed" in out.stderr and "algo.tau=7" in out.stderr
+    assert "failed" in err and "algo.tau=7" in err
 
 
 def _script(name: str):
@@ -139,7 +153,7 @@ def test_every_ablation_composes_with_each_swept_value(ablation):
                     assert str(got) == value or float(got) == float(value), (key, got)
 
 
-def test_hmrl_eval_writes_its_own_folders_in_the_report_layout(tmp_path):
+def test_hmrl_eval_writes_its_own_folders_in_the_report_layout(tmp_path, monkeypatch, capsys):
     """hmrl-eval never writes into a training run's folder; its multirun jobs land in
     <variant>_seed<k>/eval_<arena>/, which scripts/report.py reads."""
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
@@ -158,23 +172,20 @@ def test_hmrl_eval_writes_its_own_folders_in_the_report_layout(tmp_path):
                                        resolve=True)["dir"] for _ in range(2)]
     # two evaluations started within the same second still get their own default folders
     assert re.search(r"_\d{8}-\d{6}-\d{6}$", dirs[0]) and dirs[0] != dirs[1]
-    bin_dir = Path(sys.executable).parent
+    from hmrl.cli import eval_main
+
     sweep = tmp_path / "sweep"
-    out = subprocess.run(
-        [str(bin_dir / "hmrl-eval"), "-m", "eval.scripted=gap_follower", "env=trap_field",
-         "eval.epochs=1", "eval.episodes_per_epoch=2", "eval.num_robots=2",
-         "env.termination.max_steps=40", "hydra/launcher=basic", f"hydra.sweep.dir={sweep}"],
-        capture_output=True, text=True, timeout=300, cwd=tmp_path,
-        env={"RL_WARNINGS": "0", "PATH": str(bin_dir)})
-    assert out.returncode == 0, out.stderr[-2000:]
+    code, err = _run_cli(eval_main, [
+        "hmrl-eval", "-m", "eval.scripted=gap_follower", "env=trap_field", "eval.epochs=1",
+        "eval.episodes_per_epoch=2", "eval.num_robots=2", "env.termination.max_steps=40",
+        "hydra/launcher=basic", f"hydra.sweep.dir={sweep}"], monkeypatch, capsys, tmp_path)
+    assert code == 0, err[-2000:]
     (summary,) = sweep.glob("*/eval_trap_field/summary.json")
     label = "basic_drl_env.termination.max_steps=40,eval.scripted=gap_follower"
     assert summary.parent.parent.name == f"{label}_seed0"
-    table = subprocess.run([sys.executable, str(ROOT / "scripts/report.py"), "--results",
-                            str(sweep)], capture_output=True, text=True, timeout=120)
-    assert table.returncode == 0, table.stderr
+    assert _script("report").main(["--results", str(sweep)]) == 0
     episodes = json.loads(summary.read_text())["episodes"]
-    assert f"| {label} | trap_field | 1 | {episodes} |" in table.stdout
+    assert f"| {label} | trap_field | 1 | {episodes} |" in capsys.readouterr().out
 
 
 def _subset_differences(committed, composed, path=""):
