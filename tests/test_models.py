@@ -174,3 +174,59 @@ def test_preactivation_penalty_adds_its_term_and_pulls_a_saturated_actor_back():
     assert (g_pen > 1e-3).all()  # the penalty pushes the bias down, towards the range
     with pytest.raises(ValueError, match="preactivation_penalty"):
         AlgoConfig(preactivation_penalty=-1.0)
+
+
+def test_human_imitation_loss_by_hand_and_in_the_actor_loss():
+    """mean|Q| (whole batch) x mean((a - a_h)^2) over the human rows only."""
+    from hmrl.training.td3 import human_imitation_loss
+
+    action = torch.tensor([[0.5, 0.0], [0.0, 1.0], [1.0, 1.0]])
+    human = torch.tensor([[0.0, 0.0], [0.0, 0.0], [1.0, -1.0]])
+    active = torch.tensor([[True], [False], [True]])
+    q = torch.tensor([2.0, -4.0, 0.0])
+    loss, rows = human_imitation_loss(action, human, active, q)
+    # rows 0 and 2: errors^2 0.25, 0, 0, 4 -> mean 1.0625; mean|Q| = 2
+    assert rows == 2 and loss.item() == pytest.approx(2 * 1.0625)
+    none, zero_rows = human_imitation_loss(action, human, torch.zeros(3, 1, dtype=torch.bool), q)
+    assert zero_rows == 0 and none.item() == 0.0
+    with pytest.raises(ValueError, match="one bool per row"):
+        human_imitation_loss(action, human, active.float(), q)
+    with pytest.raises(ValueError, match="a_h has shape"):
+        human_imitation_loss(action, human[:, :1], active, q)
+    # in the actor loss: -Q1 + weight x the term, with the actor's own actions
+    model = ModelConfig((32, 24), (32, 24))
+    plain = make_td3(SPEC, model, AlgoConfig())
+    cloning = make_td3(SPEC, model, AlgoConfig(imitation_weight=0.4))
+    cloning.loss.load_state_dict(plain.loss.state_dict())
+    b = batch(16, seed=5)
+    with pytest.raises(KeyError, match="imitation_weight"):
+        cloning.loss.actor_loss(b)
+    g = torch.Generator().manual_seed(6)
+    b["human"] = TensorDict({"action": torch.rand(16, 2, generator=g) * 2 - 1,
+                             "active": torch.rand(16, 1, generator=g) < 0.3}, [16])
+    loss_plain, meta_plain = plain.loss.actor_loss(b)
+    loss_bc, meta = cloning.loss.actor_loss(b)
+    expected, rows = human_imitation_loss(plain.actor.module(b["observation"]),
+                                          b["human", "action"], b["human", "active"],
+                                          meta_plain["state_action_value_actor"])
+    assert rows == meta["imitation_rows"] == int(b["human", "active"].sum()) > 0
+    torch.testing.assert_close(loss_bc, loss_plain + 0.4 * expected)
+    # its gradient pulls the actor towards a_h: a few steps on the term alone lower the error
+    actor = cloning.actor
+    opt = torch.optim.Adam(actor.parameters(), lr=1e-2)
+    active_rows = b["human", "active"].reshape(-1)
+
+    def error():
+        return (actor.module(b["observation"])[active_rows]
+                - b["human", "action"][active_rows]).pow(2).mean().item()
+
+    before = error()
+    for _ in range(20):
+        term, _ = human_imitation_loss(actor.module(b["observation"]), b["human", "action"],
+                                       b["human", "active"], torch.ones(16))
+        opt.zero_grad()
+        term.backward()
+        opt.step()
+    assert error() < 0.5 * before
+    with pytest.raises(ValueError, match="imitation_weight"):
+        AlgoConfig(imitation_weight=float("nan"))

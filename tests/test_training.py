@@ -105,10 +105,13 @@ def test_run_config_defaults_match_dataclass():
 
 def test_tiny_hmcdm_run_logs_takeover_and_stores_fused_actions(tmp_path):
     cfg = compose_run(*TINY, "experiment=hmcdm", "human=oracle",
-                      "human.simulated.bout_probability=0.2")
+                      "human.simulated.bout_probability=0.2", "algo.imitation_weight=0.4")
     summary = train(cfg, tmp_path)
     assert summary["frames"] == 400
     rows = list(csv.DictReader(open(tmp_path / "metrics.csv")))
+    # the imitation term (algo.imitation_weight) ran on the sampled human rows
+    assert any(r["loss_imitation"] not in ("", "nan") and float(r["loss_imitation"]) >= 0
+               for r in rows)
     takeover = [float(r["takeover_rate"]) for r in rows]
     assert all(0.0 <= t <= 1.0 for t in takeover) and max(takeover) > 0.0
     assert all(float(r["w_m"]) == pytest.approx(0.5) for r in rows)

@@ -24,3 +24,4 @@ reward_scale: 1.0          # env reward in the TD targets
 proxy_value: 1.0           # pvp only: Q(s, a_h) -> +1, Q(s, a_m) -> -1 on takeovers
 human_batch_share: 0.5     # pvp only: share of each batch from the human buffer
 preactivation_penalty: 0.0 # > 0: + that x mean(pre-tanh actor output ^ 2) in the actor loss
+imitation_weight: 0.0      # > 0: + that x mean|Q| x mean((a - a_h)^2) on human rows (TD3+BC; 0.4 = alpha 2.5)

@@ -48,7 +48,10 @@ class AlgoConfig:
     adds that times the mean squared pre-tanh output of the actor to the actor loss (as SAC's
     reference code does): an actor driven into tanh saturation gets no gradient from Q and
     stays there (a policy fixed at v = 0, |omega| = 1; docs/results.md, "Sample efficiency");
-    the penalty pulls it back. 0: off (the paper's TD3).
+    the penalty pulls it back. 0: off (the paper's TD3). ``imitation_weight`` > 0 adds
+    behaviour cloning of a_h on the batch's human rows to the actor loss, scaled to |Q| as
+    in TD3+BC (:func:`~hmrl.training.td3.human_imitation_loss`; 0.4 = TD3+BC's alpha 2.5).
+    0: off (the paper's H-MCDM learns from the fused actions through Q alone).
     """
 
     gamma: float = 0.99
@@ -76,11 +79,12 @@ class AlgoConfig:
     proxy_value: float = 1.0
     human_batch_share: float = 0.5
     preactivation_penalty: float = 0.0
+    imitation_weight: float = 0.0
 
     def __post_init__(self) -> None:
         if self.objective not in ("td3", "pvp"):
             raise ValueError(f"algo.objective must be td3 or pvp, got {self.objective!r}")
-        for name in ("reward_scale", "preactivation_penalty"):
+        for name in ("reward_scale", "preactivation_penalty", "imitation_weight"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
                 raise ValueError(f"algo.{name} must be a finite number >= 0, got {value}")

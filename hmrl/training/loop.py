@@ -41,7 +41,7 @@ METRIC_FIELDS = (
     "frames", "updates", "episodes", "wall_s", "episode_return", "success_rate",
     "collision_rate", "timeout_rate", "q_mean", "q_max", "loss_qvalue", "loss_actor", "sigma",
     "env_frames_per_s", "updates_per_s", "eval_success_rate", "takeover_rate", "human_effort",
-    "w_m", "training_collisions", "loss_proxy",
+    "w_m", "training_collisions", "loss_proxy", "loss_imitation",
 )
 
 
@@ -604,7 +604,7 @@ class _Window:
             "timeout_rate": self.outcomes["timeout"] / n,
             "q_mean": mean("q_mean"), "q_max": mean("q_max", np.max),
             "loss_qvalue": mean("loss_qvalue"), "loss_actor": mean("loss_actor"),
-            "loss_proxy": mean("loss_proxy"),
+            "loss_proxy": mean("loss_proxy"), "loss_imitation": mean("loss_imitation"),
             "sigma": sigma,
             "env_frames_per_s": self.frames / self.env_time if self.env_time else float("nan"),
             "updates_per_s": self.updates / self.learn_time if self.learn_time else float("nan"),

@@ -29,6 +29,7 @@ __all__ = [
     "TD3",
     "TwinCriticTD3Loss",
     "dump_buffer",
+    "human_imitation_loss",
     "load_buffer",
     "make_exploration_policy",
     "make_replay_buffer",
@@ -62,11 +63,13 @@ class TwinCriticTD3Loss(TD3Loss):
     parent evaluates both and uses the first). ``scripts/bench_learner.py`` measures it.
     ``reward_scale`` multiplies the env reward in the TD targets (1: TD3 as in the paper).
     ``preactivation_penalty`` > 0 adds that times the mean squared pre-tanh actor output to
-    the actor loss (0: TD3 as in the paper).
+    the actor loss (0: TD3 as in the paper). ``imitation_weight`` > 0 adds
+    :func:`human_imitation_loss` on the batch's rows with the human in control (0: off).
     """
 
     def __init__(self, actor_network, qvalue_network, reward_scale: float = 1.0,
-                 preactivation_penalty: float = 0.0, **kwargs) -> None:
+                 preactivation_penalty: float = 0.0, imitation_weight: float = 0.0,
+                 **kwargs) -> None:
         if not isinstance(getattr(qvalue_network, "module", None), TFCCritic):
             raise TypeError("TwinCriticTD3Loss needs the TFC/CFC critic (hmrl.models."
                             "make_critic); use torchrl's TD3Loss for other critics")
@@ -76,6 +79,7 @@ class TwinCriticTD3Loss(TD3Loss):
         self._frozen = qvalue_network.module.mode == "reference_frozen"
         self.reward_scale = float(reward_scale)
         self.preactivation_penalty = float(preactivation_penalty)
+        self.imitation_weight = float(imitation_weight)
 
     def _flat(self, name: str) -> dict[str, torch.Tensor]:
         """``{"fc_state.weight": tensor, ...}`` of one parameter set, built once: the tensors
@@ -128,9 +132,53 @@ class TwinCriticTD3Loss(TD3Loss):
               self._flat("qvalue_network_params").items()}
         value = tfc_q_value(state, action, q1, self._frozen).squeeze(-1)
         loss = -value.mean()
+        metadata = {"state_action_value_actor": value.detach()}
         if self.preactivation_penalty > 0:
             loss = loss + self.preactivation_penalty * pre.pow(2).mean()
-        return loss, {"state_action_value_actor": value.detach()}
+        if self.imitation_weight > 0:
+            for key in (HUMAN_ACTIVE, HUMAN_ACTION):
+                if key not in tensordict.keys(True):
+                    raise KeyError(f"algo.imitation_weight > 0 imitates the human, but the "
+                                   f"batch has no {key!r}: train with an operator (e.g. "
+                                   "experiment=hmcdm)")
+            imitation, rows = human_imitation_loss(
+                action, tensordict.get(HUMAN_ACTION), tensordict.get(HUMAN_ACTIVE),
+                value.detach())
+            loss = loss + self.imitation_weight * imitation
+            metadata.update(loss_imitation=imitation.detach(), imitation_rows=rows)
+        return loss, metadata
+
+
+HUMAN_ACTIVE = ("human", "active")
+HUMAN_ACTION = ("human", "action")
+
+
+def human_imitation_loss(action: torch.Tensor, human_action: torch.Tensor,
+                         human_active: torch.Tensor, q_value: torch.Tensor
+                         ) -> tuple[torch.Tensor, int]:
+    """Behaviour cloning of the human's command on the rows where the human was in control,
+    scaled to the critic's values as in TD3+BC (Fujimoto & Gu, 2021).
+
+    ``mean|Q| * mean((a - a_h)^2)`` over the human rows (actor space, both action dims), with
+    ``mean|Q|`` over the whole batch and without gradient: TD3+BC's actor loss ``-alpha Q /
+    mean|Q| + BC`` times ``mean|Q| / alpha``, so a weight of ``1 / alpha`` in the actor loss
+    (``alpha = 2.5``: 0.4) balances the two terms however large Q has grown. ``action``
+    ``[n, 2]`` is the actor's, ``human_action`` ``[n, 2]`` a_h, ``human_active`` ``[n]`` or
+    ``[n, 1]`` bool, ``q_value`` ``[n]`` Q1(s, actor(s)). Returns ``(loss, human rows)``; the
+    loss is 0 (with a graph) when no row has the human in control."""
+    active = human_active.reshape(-1)
+    if active.dtype != torch.bool or active.numel() != action.shape[0]:
+        raise ValueError(f"human_imitation_loss: ('human', 'active') must be one bool per "
+                         f"row, got {tuple(human_active.shape)} {human_active.dtype} for "
+                         f"{action.shape[0]} rows")
+    if human_action.shape != action.shape:
+        raise ValueError(f"human_imitation_loss: a_h has shape {tuple(human_action.shape)}, "
+                         f"the actor's action {tuple(action.shape)}")
+    rows = int(active.sum())
+    if rows == 0:
+        return action.sum() * 0.0, 0
+    error = (action[active] - human_action[active]).pow(2).mean()
+    return q_value.abs().mean() * error, rows
 
 
 @dataclass
@@ -176,7 +224,7 @@ def make_td3(action_spec: TensorSpec, model: ModelConfig, algo: AlgoConfig,
     loss = loss_class(
         actor, critic, action_spec=action_spec, num_qvalue_nets=2,
         reward_scale=algo.reward_scale, preactivation_penalty=algo.preactivation_penalty,
-        **extra,
+        imitation_weight=algo.imitation_weight, **extra,
         policy_noise=algo.policy_noise, noise_clip=algo.noise_clip,
         loss_function=algo.loss_function, delay_actor=True, delay_qvalue=True,
     )
@@ -212,11 +260,13 @@ def td3_update(td3: TD3, batch: TensorDictBase, policy_delay: int = 2,
         metrics["loss_proxy"] = float(meta["loss_proxy"])
     if td3.updates % policy_delay == 0:
         if update_actor:
-            actor_loss, _ = td3.loss.actor_loss(batch)
+            actor_loss, meta_actor = td3.loss.actor_loss(batch)
             td3.actor_optimizer.zero_grad(set_to_none=True)
             actor_loss.backward()
             td3.actor_optimizer.step()
             metrics["loss_actor"] = float(actor_loss.detach())
+            if "loss_imitation" in meta_actor:
+                metrics["loss_imitation"] = float(meta_actor["loss_imitation"])
         td3.target_updater.step()
     return metrics
 
