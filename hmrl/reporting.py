@@ -364,6 +364,26 @@ def paired_comparison(records: list[EvalRecord], a: str, b: str, arena: str) -> 
     return Paired(a, b, arena, seeds, episodes, a_only, b_only, differences)
 
 
+def family_mean(pairs: list[Paired]) -> Paired:
+    """One paired comparison of the same ``a`` and ``b`` on several families, averaged: per
+    seed the mean over the families of the success difference (each family weighs the same,
+    whatever its episode count), with the episode counts and discordant pairs pooled. The
+    families must share their seeds (else the mean would mix seeds)."""
+    if not pairs:
+        raise ValueError("family_mean needs at least one paired comparison")
+    a, b, seeds = pairs[0].a, pairs[0].b, pairs[0].seeds
+    for p in pairs:
+        if (p.a, p.b) != (a, b):
+            raise ValueError(f"family_mean: {p.a} vs {p.b} is not {a} vs {b}")
+        if p.seeds != seeds:
+            raise ValueError(f"family_mean: {a} vs {b} has seeds {p.seeds} on {p.arena} but "
+                             f"{seeds} on {pairs[0].arena}")
+    differences = [statistics.fmean(p.differences[i] for p in pairs) for i in range(len(seeds))]
+    return Paired(a, b, f"mean of {len(pairs)} families", list(seeds),
+                  sum(p.episodes for p in pairs), sum(p.a_only for p in pairs),
+                  sum(p.b_only for p in pairs), differences)
+
+
 def paired_table(pairs: list[Paired]) -> str:
     """Markdown table of paired comparisons (success differences in percentage points). The
     interval over seeds is the test of the training recipe (seeds vary); the sign test pools the

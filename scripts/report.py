@@ -7,8 +7,10 @@ collisions, local-optimum episodes, takeover rate, the LTP human share and the p
 With ``--write`` the table replaces the block between ``<!-- report:start -->`` and
 ``<!-- report:end -->`` in that file (``--block NAME`` for ``<!-- NAME:start -->``).
 ``--paired A:B ...`` adds, per arena, a paired comparison of labels A and B on the same
-evaluation episodes (pooled over their common seeds, exact sign test). ``--training`` prints
-the training runs' table instead (frames, updates, episodes, wall time, takeover);
+evaluation episodes (pooled over their common seeds, exact sign test); ``--family-mean``
+adds each comparison's mean over the arenas (per seed, then the interval over seeds).
+``--training`` prints the training runs' table instead (frames, updates, episodes, wall
+time, takeover);
 ``--curves`` the learning curves' table (``evals.csv`` of the training runs: success,
 training collisions and takeover at each evaluation budget, frames and human steps to 80 %);
 ``--suite`` the benchmark suite's columns (docs/benchmark.md).
@@ -27,6 +29,7 @@ def main(argv: list[str] | None = None) -> int:
     from hmrl.reporting import (
         aggregate,
         curve_table,
+        family_mean,
         load_evaluations,
         markdown_table,
         pair_labels,
@@ -46,6 +49,9 @@ def main(argv: list[str] | None = None) -> int:
                         help="only runs with these seeds (runs without a seed are kept)")
     parser.add_argument("--paired", nargs="*", default=[], metavar="A:B",
                         help="paired comparisons of two labels on the same episodes")
+    parser.add_argument("--family-mean", action="store_true",
+                        help="after each --paired comparison on several arenas, its mean "
+                             "over them (per seed; interval over seeds)")
     parser.add_argument("--paired-only", action="store_true",
                         help="print only the --paired table")
     parser.add_argument("--write", default=None, help="markdown file to update")
@@ -106,7 +112,10 @@ def main(argv: list[str] | None = None) -> int:
                     {r.arena for r in records if r.label == la and (r.seed, r.arena) in of_b})
                 if not arenas:
                     raise ValueError(f"no arena where both {la!r} and {lb!r} share a seed")
-                pairs += [paired_comparison(records, la, lb, arena) for arena in arenas]
+                per_arena = [paired_comparison(records, la, lb, arena) for arena in arenas]
+                pairs += per_arena
+                if args.family_mean and len(per_arena) > 1:
+                    pairs.append(family_mean(per_arena))
         except ValueError as err:
             print(f"report: --paired {spec}: {err}", file=sys.stderr)
             return 1

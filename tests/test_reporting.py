@@ -314,3 +314,43 @@ def test_suite_bars_accept_an_interval_that_rounds_past_a_100_percent_mean(tmp_p
             Row("a", "maze", 1, 100, (0.0, 1e-12, 0.037), "episodes", 0.0, 0.0)]
     png, svg = suite_success(rows, tmp_path / "bars")
     assert png.stat().st_size > 0 and svg.is_file()
+
+
+def test_family_mean_averages_each_seed_over_families_and_needs_the_same_seeds(tmp_path,
+                                                                              capsys):
+    import importlib.util
+
+    from hmrl.reporting import family_mean, paired_comparison, paired_table
+
+    s, c = "success", "collision"
+    fake_eval(tmp_path / "a_seed0/eval_rooms", [s, s, c, s])
+    fake_eval(tmp_path / "b_seed0/eval_rooms", [s, c, c, c])  # +50 points
+    fake_eval(tmp_path / "a_seed1/eval_rooms", [c, s, s, c])
+    fake_eval(tmp_path / "b_seed1/eval_rooms", [s, s, c, c])  # +0
+    fake_eval(tmp_path / "a_seed0/eval_maze", [c, c])
+    fake_eval(tmp_path / "b_seed0/eval_maze", [s, c])  # -50 (2 episodes weigh as 4)
+    fake_eval(tmp_path / "a_seed1/eval_maze", [s, s])
+    fake_eval(tmp_path / "b_seed1/eval_maze", [c, c])  # +100
+    records = load_evaluations(tmp_path)
+    pairs = [paired_comparison(records, "a", "b", arena) for arena in ("rooms", "maze")]
+    mean = family_mean(pairs)
+    assert mean.arena == "mean of 2 families" and mean.seeds == [0, 1]
+    assert mean.differences == [0.0, 0.5]  # seed 0: (50 - 50) / 2, seed 1: (0 + 100) / 2
+    assert (mean.episodes, mean.a_only, mean.b_only) == (12, 5, 2)
+    assert "| a vs b | mean of 2 families | 2 | 12 | +0.0 / +50.0 |" in paired_table([mean])
+    fake_eval(tmp_path / "a_seed2/eval_maze", [s, s])
+    fake_eval(tmp_path / "b_seed2/eval_maze", [s, s])
+    uneven = paired_comparison(load_evaluations(tmp_path), "a", "b", "maze")
+    with pytest.raises(ValueError, match="seeds"):
+        family_mean([pairs[0], uneven])
+    spec = importlib.util.spec_from_file_location("report", ROOT / "scripts/report.py")
+    report = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(report)
+    (tmp_path / "a_seed2").rename(tmp_path / "x_seed2")  # back to two common seeds
+    capsys.readouterr()
+    assert report.main(["--results", str(tmp_path), "--paired", "a:b", "--arena", "rooms",
+                        "maze", "--family-mean", "--paired-only"]) == 0
+    assert "| a vs b | mean of 2 families | 2 | 12 | +0.0 / +50.0 |" in capsys.readouterr().out
+    assert report.main(["--results", str(tmp_path), "--paired", "a:b", "--arena", "rooms",
+                        "--family-mean", "--paired-only"]) == 0
+    assert "mean of" not in capsys.readouterr().out  # one arena: no mean row
