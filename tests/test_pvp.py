@@ -106,6 +106,8 @@ def test_pvp_updates_learn_the_proxy_values_on_takeovers():
 def test_pvp_config_needs_an_operator_and_valid_settings():
     with pytest.raises(ConfigError, match="pvp"):
         compose_run("algo=pvp")
+    with pytest.raises(ConfigError, match="imitation_weight"):  # nobody to imitate
+        compose_run("algo.imitation_weight=0.4")
     with pytest.raises(ConfigError, match="human_batch_share"):
         compose_run("experiment=pvp", "algo.human_batch_share=1")
     with pytest.raises(ConfigError, match="objective"):

@@ -245,6 +245,10 @@ class RunConfig:
                                              or self.fusion.mode == "none"):
             raise ValueError("algo.objective=pvp learns from the human's takeovers: it needs "
                              "an operator and a fusion (experiment=pvp)")
+        if self.algo.imitation_weight > 0 and (self.human.operator == "none"
+                                               or self.fusion.mode == "none"):
+            raise ValueError("algo.imitation_weight > 0 imitates the human's commands: it "
+                             "needs an operator and a fusion (experiment=hmcdm_imitation_100k)")
         if self.fusion.mode != "none" and self.human.operator == "none":
             raise ValueError(f"fusion.mode={self.fusion.mode!r} needs a human operator "
                              "(human=expert, novice, ...)")

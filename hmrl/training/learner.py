@@ -9,6 +9,7 @@ from tensordict import TensorDictBase
 from hmrl.human.transforms import HMCDM_KEYS
 from hmrl.training.config import AlgoConfig, ModelConfig
 from hmrl.training.td3 import (
+    HUMAN_ACTIVE,
     REPLAY_KEYS,
     TD3,
     make_exploration_policy,
@@ -22,7 +23,6 @@ __all__ = ["STORED_KEYS", "Learner"]
 #: What the buffer keeps: the TD3 transition and, when a human took part, a_m, a_h, the
 #: human's flag and w_m ("action" is always what the env executed).
 STORED_KEYS = (*REPLAY_KEYS, *HMCDM_KEYS)
-HUMAN_ACTIVE = ("human", "active")
 
 
 class Learner:
@@ -64,6 +64,10 @@ class Learner:
         """Store the batch (its executed actions) and advance noise and w_m; returns frames."""
         frames = data.numel()
         rows = data.reshape(-1).select(*STORED_KEYS, strict=False)
+        if self.algo.imitation_weight > 0 and HUMAN_ACTIVE not in rows.keys(True):
+            raise KeyError("algo.imitation_weight > 0 imitates the human, but the collected "
+                           "data has no ('human', 'active'): train with an operator (e.g. "
+                           "experiment=hmcdm_imitation_100k)")
         self.buffer.extend(rows)
         if self.human_buffer is not None:
             if HUMAN_ACTIVE not in rows.keys(True):

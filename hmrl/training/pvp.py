@@ -23,12 +23,10 @@ import torch
 from tensordict import TensorDictBase
 
 from hmrl.models.networks import tfc_q_value
-from hmrl.training.td3 import TwinCriticTD3Loss
+from hmrl.training.td3 import HUMAN_ACTION, HUMAN_ACTIVE, TwinCriticTD3Loss
 
 __all__ = ["ProxyValueTD3Loss", "proxy_labels", "proxy_value_loss"]
 
-HUMAN_ACTIVE = ("human", "active")
-HUMAN_ACTION = ("human", "action")
 MACHINE_ACTION = ("machine", "action")
 
 

@@ -48,6 +48,10 @@ REPLAY_KEYS = (
     ("next", "terminated"),
     ("next", "truncated"),
 )
+#: Written by the H-MCDM behaviour policy (hmrl.human.transforms) and kept in the buffer:
+#: the human's command a_h and whether the human was in control.
+HUMAN_ACTION = ("human", "action")
+HUMAN_ACTIVE = ("human", "active")
 
 
 class TwinCriticTD3Loss(TD3Loss):
@@ -147,10 +151,6 @@ class TwinCriticTD3Loss(TD3Loss):
             loss = loss + self.imitation_weight * imitation
             metadata.update(loss_imitation=imitation.detach(), imitation_rows=rows)
         return loss, metadata
-
-
-HUMAN_ACTIVE = ("human", "active")
-HUMAN_ACTION = ("human", "action")
 
 
 def human_imitation_loss(action: torch.Tensor, human_action: torch.Tensor,
