@@ -1,0 +1,10 @@
+- experiment=ltp_drl
+- eval.checkpoint=docs/results/alg2_mixed/train/hmcdm_300k_retrained_seed1/actor.pt
+- bench.families=[cul_de_sac,rooms,office,clutter,maze]
+- bench.episodes=200
+- bench.epochs=4
+- bench.trajectories=0
+- seed=0
+- eval.torch_threads=1
+- logger.progress_bar=false
+- name=ltp_drl_on_hmcdm_retrained
