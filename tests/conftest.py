@@ -1,6 +1,9 @@
-"""Shared helpers: deterministic, noise-free envs on hand-made arenas."""
+"""Shared helpers: deterministic, noise-free envs on hand-made arenas; scripts/ as modules."""
 
 from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -37,3 +40,13 @@ def open_arena() -> Arena:
 
 
 __all__ = ["NO_NOISE", "ScenarioConfig", "exact_config", "fixed_env", "make_arena"]
+
+
+def load_script(name: str):
+    """``scripts/<name>.py`` as a module, so that a test calls its ``main(argv)`` in-process
+    (scripts/ is not a package)."""
+    path = Path(__file__).resolve().parents[1] / "scripts" / f"{name}.py"
+    spec = importlib.util.spec_from_file_location(f"script_{name}", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module

@@ -14,6 +14,8 @@ import pytest
 
 from hmrl.reporting import aggregate, ema, load_evaluations, mean_ci, wilson_interval
 
+from .conftest import load_script
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -98,11 +100,7 @@ def test_broken_summary_is_named(tmp_path):
 def test_plot_writes_png_and_svg(tmp_path):
     fake_training(tmp_path / "run")
     fake_eval(tmp_path / "run" / "eval_standard", ["success", "collision"] * 3)
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("plot_script", ROOT / "scripts/plot.py")
-    plot = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(plot)
+    plot = load_script("plot")
     for args in (["training", f"a={tmp_path / 'run'}"],
                  ["epochs", f"a={tmp_path / 'run' / 'eval_standard'}"],
                  ["returns", f"a={tmp_path / 'run' / 'eval_standard'}"]):
@@ -177,11 +175,7 @@ def test_seed_curves_average_on_shared_frames_and_seed_plot_shows_each_seed(tmp_
     fake_eval(tmp_path / "b_seed0/eval_trap", [s, s, s, s])
     png, svg = seed_success(tmp_path, ["a", "b"], tmp_path / "seeds")
     assert png.stat().st_size > 5000 and b"<svg" in svg.read_bytes()[:500]
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("plot_script", ROOT / "scripts/plot.py")
-    plot_script = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(plot_script)  # in-process: the script's logic is under test
+    plot_script = load_script("plot")  # in-process: the script's logic is under test
     assert plot_script.main(["epochs", f"a={tmp_path}/a_seed*/eval_trap",
                              "--out", str(tmp_path / "ep")]) == 0
     assert (tmp_path / "ep.png").is_file() and (tmp_path / "ep.svg").is_file()
@@ -217,8 +211,6 @@ def _named_eval(folder: Path, name: str, seed: int, outcomes: list[str]) -> None
 def test_runs_are_found_by_their_experiment_name_whatever_the_folder_suffix(tmp_path, capsys):
     """A sweep with an extra override names its folders <name>_<overrides>_seed<k>: --paired
     and --label still take the experiments' names (from the runs' configs)."""
-    import importlib.util
-
     from hmrl.plots import seed_success
     from hmrl.reporting import pair_labels
 
@@ -231,9 +223,7 @@ def test_runs_are_found_by_their_experiment_name_whatever_the_folder_suffix(tmp_
     records = load_evaluations(tmp_path)
     assert pair_labels(records, "hmcdm_300k", "basic_drl_300k") == [
         ("hmcdm_300k_train=smoke", "basic_drl_300k_train=smoke")]
-    spec = importlib.util.spec_from_file_location("report", ROOT / "scripts/report.py")
-    report = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(report)
+    report = load_script("report")
     assert report.main(["--results", str(tmp_path), "--paired", "hmcdm_300k:basic_drl_300k",
                         "--paired-only"]) == 0
     assert "| hmcdm_300k_train=smoke vs basic_drl_300k_train=smoke | trap | 2 | 8 |" in \
@@ -265,11 +255,7 @@ def test_learning_curves_from_evals_csv_by_frames_and_by_minutes(tmp_path):
             w.writerows([[1000 * (k + 1), 60.0 * k + seed, r, 5 * k + seed]
                          for k, r in enumerate(rates)])
     folders = {"fast": sorted(tmp_path.glob("fast_seed*"))}
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("plot_script", ROOT / "scripts/plot.py")
-    plot = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(plot)
+    plot = load_script("plot")
     (tmp_path / "fast_seed0.log").write_text("a training log beside its folder\n")
     # the glob also matches the log: the run folders are kept
     assert plot._pairs([f"fast={tmp_path / 'fast_seed*'}"]) == folders
@@ -318,8 +304,6 @@ def test_suite_bars_accept_an_interval_that_rounds_past_a_100_percent_mean(tmp_p
 
 def test_family_mean_averages_each_seed_over_families_and_needs_the_same_seeds(tmp_path,
                                                                               capsys):
-    import importlib.util
-
     from hmrl.reporting import family_mean, paired_comparison, paired_table
 
     s, c = "success", "collision"
@@ -343,9 +327,7 @@ def test_family_mean_averages_each_seed_over_families_and_needs_the_same_seeds(t
     uneven = paired_comparison(load_evaluations(tmp_path), "a", "b", "maze")
     with pytest.raises(ValueError, match="seeds"):
         family_mean([pairs[0], uneven])
-    spec = importlib.util.spec_from_file_location("report", ROOT / "scripts/report.py")
-    report = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(report)
+    report = load_script("report")
     (tmp_path / "a_seed2").rename(tmp_path / "x_seed2")  # back to two common seeds
     capsys.readouterr()
     assert report.main(["--results", str(tmp_path), "--paired", "a:b", "--arena", "rooms",

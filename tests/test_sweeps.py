@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 from hydra import compose, initialize_config_dir
 
+from .conftest import load_script
 from .test_training import CONF, TINY
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -72,15 +73,6 @@ def test_a_failing_sweep_job_keeps_the_others_and_says_why(tmp_path, monkeypatch
     assert "failed" in err and "algo.tau=7" in err
 
 
-def _script(name: str):
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location(name, ROOT / "scripts" / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 def test_evaluate_runs_covers_every_checkpoint_and_resumes(tmp_path, capsys):
     from hmrl.training import train
     from tests.test_training import compose_run
@@ -89,7 +81,7 @@ def test_evaluate_runs_covers_every_checkpoint_and_resumes(tmp_path, capsys):
     for name in ("hmcdm_x,fusion.w_m=0.25_seed0", "basic_drl_x_seed1"):
         train(compose_run(*TINY, f"name={name.split(',')[0].removesuffix('_seed1')}"),
               tmp_path / name)
-    evaluate_runs = _script("evaluate_runs")  # in-process: the script's logic is under test
+    evaluate_runs = load_script("evaluate_runs")  # in-process: the script's logic is under test
     args = [str(tmp_path), "--ltp", "--epochs", "1", "--episodes", "2", "eval.num_robots=2",
             "env.termination.max_steps=40"]
     assert evaluate_runs.main(args) == 0
@@ -183,7 +175,7 @@ def test_hmrl_eval_writes_its_own_folders_in_the_report_layout(tmp_path, monkeyp
     (summary,) = sweep.glob("*/eval_trap_field/summary.json")
     label = "basic_drl_env.termination.max_steps=40,eval.scripted=gap_follower"
     assert summary.parent.parent.name == f"{label}_seed0"
-    assert _script("report").main(["--results", str(sweep)]) == 0
+    assert load_script("report").main(["--results", str(sweep)]) == 0
     episodes = json.loads(summary.read_text())["episodes"]
     assert f"| {label} | trap_field | 1 | {episodes} |" in capsys.readouterr().out
 
@@ -225,7 +217,7 @@ def test_committed_runs_are_what_their_experiment_config_trains(run):
 
 
 def test_evaluate_runs_claims_each_evaluation_for_one_process(tmp_path):
-    mod = _script("evaluate_runs")
+    mod = load_script("evaluate_runs")
     out = tmp_path / "run_seed0" / "eval_standard"
     lock = mod.claim(out)
     assert lock is not None and mod.claim(out) is None  # held: nobody else takes it
@@ -245,7 +237,7 @@ def test_evaluate_runs_claims_each_evaluation_for_one_process(tmp_path):
 
 
 def test_evaluate_runs_does_not_pass_off_evaluations_left_to_another_copy(tmp_path, capsys):
-    mod = _script("evaluate_runs")
+    mod = load_script("evaluate_runs")
     (tmp_path / "run_seed0").mkdir()
     (tmp_path / "run_seed0" / "actor.pt").write_bytes(b"")  # never loaded: the job is held
     held = mod.claim(tmp_path / "run_seed0" / "eval_standard")

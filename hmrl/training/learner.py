@@ -64,10 +64,6 @@ class Learner:
         """Store the batch (its executed actions) and advance noise and w_m; returns frames."""
         frames = data.numel()
         rows = data.reshape(-1).select(*STORED_KEYS, strict=False)
-        if self.algo.imitation_weight > 0 and HUMAN_ACTIVE not in rows.keys(True):
-            raise KeyError("algo.imitation_weight > 0 imitates the human, but the collected "
-                           "data has no ('human', 'active'): train with an operator (e.g. "
-                           "experiment=hmcdm_imitation_100k)")
         self.buffer.extend(rows)
         if self.human_buffer is not None:
             if HUMAN_ACTIVE not in rows.keys(True):
