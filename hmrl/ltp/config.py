@@ -33,6 +33,11 @@ class LTPConfig:
     ``corridor`` free up to it, or whenever it is within ``near_distance``; otherwise the best
     LTP (the goal too when none is stored). ``switch_margin`` > 0 keeps the current LTP until
     another one scores at least that much lower (0: argmin every step, as Algorithm 2).
+    ``sight_clearance`` > 0: the LTP that drives is the best ranked of the ``top_k`` whose
+    straight line from the robot keeps that many m from every return of the scan (and, with
+    ``goal_distance: revealed``, that less half a cell from every cell of the revealed map),
+    returns within that distance of the robot itself not counted; the best one when none of
+    them does (0: argmin H, as the paper).
     ``goal_over_human``: when the goal may drive directly, it does, and a human LTP choice in
     force is dropped (False: a human choice overrides even that).
 
@@ -91,6 +96,7 @@ class LTPConfig:
     corridor: float = 0.3
     near_distance: float = 0.0
     switch_margin: float = 0.0
+    sight_clearance: float = 0.0
     goal_over_human: bool = True
     engage: str = "always"
     stall_steps: int = 50
@@ -119,8 +125,8 @@ class LTPConfig:
             if not getattr(self, name) > 0:
                 raise ValueError(f"ltp.{name} must be > 0, got {getattr(self, name)}")
         for name in ("obstacle_clearance", "direct_distance", "corridor", "w1", "w2",
-                     "near_distance", "switch_margin", "map_inflation", "freeze_steps",
-                     "still_steps", "turn_angle", "turn_clearance"):
+                     "near_distance", "switch_margin", "sight_clearance", "map_inflation",
+                     "freeze_steps", "still_steps", "turn_angle", "turn_clearance"):
             if getattr(self, name) < 0:
                 raise ValueError(f"ltp.{name} must be >= 0, got {getattr(self, name)}")
         if self.gap_target not in ("edge_midpoint", "opening"):

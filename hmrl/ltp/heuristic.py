@@ -20,7 +20,7 @@ import torch
 
 from hmrl.geometry import wrap_angle
 
-__all__ = ["goal_in_sight", "ltp_scores", "rank_candidates"]
+__all__ = ["first_in_sight", "goal_in_sight", "line_clearance", "ltp_scores", "rank_candidates"]
 
 
 def ltp_scores(xy: torch.Tensor, pose: torch.Tensor, goal_xy: torch.Tensor,
@@ -68,3 +68,29 @@ def goal_in_sight(ranges: torch.Tensor, beam_angles: torch.Tensor, pose: torch.T
     in_corridor = (beam_angles[None, :] - bearing[:, None]).abs() <= half[:, None]
     clear = torch.where(in_corridor, ranges >= distance[:, None], True).all(-1)
     return (distance <= max_distance) & in_view & clear
+
+
+def line_clearance(start: torch.Tensor, ends: torch.Tensor, obstacles: torch.Tensor,
+                   obstacles_valid: torch.Tensor) -> torch.Tensor:
+    """``[N, K]``: the distance (m) from each straight segment ``start`` ``[N, 2]`` ->
+    ``ends`` ``[N, K, 2]`` (world frame) to the nearest valid obstacle point ``obstacles``
+    ``[N, P, 2]`` (``obstacles_valid`` ``[N, P]``); ``inf`` where there is none."""
+    if obstacles.shape[-2] == 0 or ends.shape[-2] == 0:
+        return torch.full(ends.shape[:-1], torch.inf, dtype=ends.dtype)
+    a = start[:, None, None, :]  # [N, 1, 1, 2]
+    ab = ends[:, :, None, :] - a  # [N, K, 1, 2]
+    ap = obstacles[:, None, :, :] - a  # [N, 1, P, 2]
+    length2 = (ab * ab).sum(-1).clamp(min=1e-12)
+    t = ((ap * ab).sum(-1) / length2).clamp(0.0, 1.0)  # [N, K, P]
+    gap = torch.linalg.vector_norm(ap - t[..., None] * ab, dim=-1)
+    return gap.masked_fill_(~obstacles_valid[:, None, :], torch.inf).amin(-1)
+
+
+def first_in_sight(index: torch.Tensor, ok: torch.Tensor, clear: torch.Tensor) -> torch.Tensor:
+    """``[N]``: the slot of the best ranked candidate (``index``/``ok`` ``[N, k]`` from
+    :func:`rank_candidates`) whose line is clear (``clear`` ``[N, k]``, in rank order); the
+    best one where none of the ``k`` is clear; -1 where none is stored."""
+    usable = ok & clear
+    rank = torch.where(usable.any(-1), usable.to(torch.int8).argmax(-1), 0)
+    chosen = torch.gather(index, 1, rank[:, None])[:, 0]
+    return torch.where(ok[:, 0], chosen, -1)

@@ -22,7 +22,7 @@ import torch
 
 from hmrl.planning import cost_to_go, dilate
 
-__all__ = ["grid_cells", "mark_returns", "path_field", "path_goal_distance"]
+__all__ = ["grid_cells", "mark_returns", "path_field", "path_goal_distance", "seen_points"]
 
 
 def grid_cells(xy: torch.Tensor, origin: torch.Tensor, resolution: float, size: int
@@ -49,6 +49,28 @@ def mark_returns(seen: torch.Tensor, origin: torch.Tensor, resolution: float,
     changed[index[0][~seen[index]]] = True
     seen[index] = True
     return changed
+
+
+def seen_points(seen: torch.Tensor, origin: torch.Tensor, resolution: float,
+                rows: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
+    """The centres of the seen cells of ``seen`` ``[N, S, S]`` as world points ``[N', P, 2]``
+    with a mask ``[N', P]`` (padded to the largest count), for the robots ``rows`` (default
+    all; ``N'`` of them)."""
+    if rows is not None:
+        seen, origin = seen[rows], origin[rows]
+    n, side = seen.shape[0], seen.shape[-1]
+    flat = seen.reshape(n, -1)
+    counts = flat.sum(-1)
+    p = int(counts.max()) if n and side else 0
+    xy = torch.zeros(n, p, 2, dtype=origin.dtype)
+    valid = torch.zeros(n, p, dtype=torch.bool)
+    if p:
+        robot, cell = flat.nonzero(as_tuple=True)  # ordered by robot
+        slot = torch.arange(len(robot)) - (torch.cumsum(counts, 0) - counts)[robot]
+        centre = torch.stack((cell % side, cell // side), -1).to(origin.dtype) + 0.5
+        xy[robot, slot] = origin[robot] + centre * resolution
+        valid[robot, slot] = True
+    return xy, valid
 
 
 def path_field(seen: np.ndarray, goal_cell: tuple[int, int], resolution: float,

@@ -44,9 +44,21 @@ from hmrl.ltp.candidates import (
     sector_candidates,
 )
 from hmrl.ltp.config import LTPConfig
-from hmrl.ltp.heuristic import goal_in_sight, ltp_scores, rank_candidates
+from hmrl.ltp.heuristic import (
+    first_in_sight,
+    goal_in_sight,
+    line_clearance,
+    ltp_scores,
+    rank_candidates,
+)
 from hmrl.ltp.memory import LTPMemory, insert_points, nearest_distance, within
-from hmrl.ltp.revealed import grid_cells, mark_returns, path_field, path_goal_distance
+from hmrl.ltp.revealed import (
+    grid_cells,
+    mark_returns,
+    path_field,
+    path_goal_distance,
+    seen_points,
+)
 from hmrl.ltp.turning import sweep_is_clear, turn_update
 
 __all__ = ["LTPGoal", "add_ltp"]
@@ -220,6 +232,8 @@ class LTPGoal(Transform):
                             cfg.obstacle_penalty, d_g)
         index, ok = rank_candidates(scores, mem.valid, cfg.top_k)
         best = torch.where(ok[:, 0], index[:, 0], -1)
+        if cfg.sight_clearance > 0:  # the best one the robot can drive to in a straight line
+            best = self._in_sight(best, index, ok, pose, hits, hit_ok)
         if cfg.switch_margin > 0:  # hysteresis: keep the current LTP unless clearly beaten
             current = self._selected.clamp(min=0)
             kept = (self._selected >= 0) & mem.valid[rows, current] & (
@@ -263,6 +277,30 @@ class LTPGoal(Transform):
             "turn": self._turning[:, None].clone(),
             "goal_polar": polar,
         }
+
+    def _in_sight(self, best: torch.Tensor, index: torch.Tensor, ok: torch.Tensor,
+                  pose: torch.Tensor, hits: torch.Tensor, hit_ok: torch.Tensor) -> torch.Tensor:
+        """``best`` [N] replaced, for the robots whose LTPs may drive, by the best ranked of
+        the shown points whose straight line from the robot keeps ``sight_clearance`` (see
+        :class:`~hmrl.ltp.LTPConfig`)."""
+        cfg = self.config
+        rows = (self._armed & (best >= 0)).nonzero().flatten()
+        if not len(rows):
+            return best
+        here = pose[rows, :2]
+        ends = torch.gather(self.memory.xy[rows], 1,
+                            index[rows][..., None].expand(len(rows), index.shape[1], 2))
+        reach = cfg.sight_clearance
+        near = torch.linalg.vector_norm(hits[rows] - here[:, None], dim=-1) < reach
+        clear = line_clearance(here, ends, hits[rows], hit_ok[rows] & ~near) >= reach
+        if self._seen.shape[-1]:  # the revealed map: what the scan no longer shows
+            cells, cells_ok = seen_points(self._seen, self._origin, cfg.map_resolution, rows)
+            reach = reach - 0.5 * cfg.map_resolution
+            near = torch.linalg.vector_norm(cells - here[:, None], dim=-1) < reach
+            clear &= line_clearance(here, ends, cells, cells_ok & ~near) >= reach
+        best = best.clone()
+        best[rows] = first_in_sight(index[rows], ok[rows], clear)
+        return best
 
     def _map_goal_distance(self, pose: torch.Tensor, goal: torch.Tensor, hits: torch.Tensor,
                            hit_ok: torch.Tensor) -> torch.Tensor:
