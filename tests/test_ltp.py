@@ -893,3 +893,84 @@ def test_a_collector_stores_the_turn_that_the_env_executed():
     assert torch.equal(action, expected)
     heading = float(batch["next", "pose"][0, -1, 2])
     assert heading == pytest.approx(0.1 * float(turn.sum()), abs=1e-5)  # w_max 1, dt 0.1
+
+
+def test_line_clearance_is_the_distance_from_the_segment_by_hand():
+    from hmrl.ltp.heuristic import line_clearance
+
+    start = torch.tensor([[0.0, 0.0], [1.0, 1.0]])
+    ends = torch.tensor([[[2.0, 0.0], [0.0, 2.0]], [[1.0, 1.0], [4.0, 5.0]]])
+    obstacles = torch.tensor([[[1.0, 0.3], [3.0, 0.0]], [[1.0, 2.0], [9.0, 9.0]]])
+    valid = torch.tensor([[True, True], [True, False]])
+    gap = line_clearance(start, ends, obstacles, valid)
+    # row 0: (1, 0.3) lies 0.3 beside the middle of the first segment; from the second one
+    # (the y axis up to 2) (1, 0.3) is 1 away and (3, 0) 3 away
+    # row 1: a zero-length segment measures from its point; (1, 2) projects onto the
+    # segment (1, 1) -> (4, 5) at t = 4/25: the distance is |(1, 2) - (1.48, 1.64)| = 0.6
+    torch.testing.assert_close(gap, torch.tensor([[0.3, 1.0], [1.0, 0.6]]))
+    none = line_clearance(start, ends, obstacles, torch.zeros_like(valid))
+    assert torch.isinf(none).all()
+
+
+def test_first_in_sight_takes_the_best_clear_point_and_falls_back_to_the_best():
+    from hmrl.ltp.heuristic import first_in_sight
+
+    index = torch.tensor([[4, 2, 7], [1, 3, 0], [5, 6, 0], [0, 0, 0]])
+    ok = torch.tensor([[True, True, True], [True, True, True], [True, True, False],
+                       [False, False, False]])
+    clear = torch.tensor([[False, True, True], [False, False, False], [False, False, True],
+                          [True, True, True]])
+    # the second ranked; none clear -> the best; the clear one is not stored -> the best;
+    # nothing stored -> -1
+    assert first_in_sight(index, ok, clear).tolist() == [2, 1, 5, -1]
+
+
+def test_seen_points_are_the_centres_of_the_seen_cells_padded_per_robot():
+    from hmrl.ltp.revealed import seen_points
+
+    seen = torch.zeros(3, 4, 4, dtype=torch.bool)
+    seen[0, 1, 0] = seen[0, 0, 3] = seen[2, 3, 3] = True
+    origin = torch.tensor([[0.0, 0.0], [5.0, 5.0], [-2.0, -2.0]])
+    xy, valid = seen_points(seen, origin, 0.5)
+    assert xy.shape == (3, 2, 2) and valid.tolist() == [[True, True], [False, False],
+                                                        [True, False]]
+    # row-major order: cell (0, 3) before (1, 0); (r, c) -> (x, y) = origin + (c, r + .5) res
+    torch.testing.assert_close(xy[0], torch.tensor([[1.75, 0.25], [0.25, 0.75]]))
+    torch.testing.assert_close(xy[2, 0], torch.tensor([-0.25, -0.25]))
+    sub, sub_ok = seen_points(seen, origin, 0.5, rows=torch.tensor([2]))
+    assert sub.shape == (1, 1, 2) and sub_ok.all()
+
+
+@pytest.mark.parametrize("goal_distance", ["euclidean", "revealed"])
+def test_sight_clearance_drives_to_the_best_point_it_can_reach_in_a_straight_line(
+        goal_distance):
+    """A wall ahead ends 0.2 m right of the robot's heading; ranked towards the goal (a small
+    w1), the best point is the gap point past the wall's end, whose line grazes it. With
+    ``sight_clearance`` the robot drives to the best shown point whose line keeps 0.4 m."""
+    from hmrl.ltp.candidates import endpoints
+    from hmrl.ltp.heuristic import line_clearance
+
+    arena = make_arena(boxes=[(1.5, 1.4, 0.1, 1.6, 0.0)], half=6.0)
+    picked = {}
+    for clearance in (0.0, 0.4):
+        config = LTPConfig(engage="always", w1=0.1, w2=1.3, sight_clearance=clearance,
+                           goal_distance=goal_distance)
+        env, transform = ltp_env(arena, (0.0, 0.0, 0.0), (4.0, 1.5), config=config)
+        td = env.reset()
+        beams, max_range = transform._sensor()
+        ranges = td["lidar", "ranges"].float()
+        hits = endpoints(ranges, beams, td["pose"].float())
+        here = td["pose"][:, :2].float()
+        shown = td["ltp", "candidates"][td["ltp", "shown"]][None]
+        gaps = line_clearance(here, shown, hits, ranges < max_range - 1e-3)[0]
+        selected = td["ltp", "selected"][0]
+        picked[clearance] = int(torch.isclose(shown[0], selected).all(-1).nonzero()[0])
+        assert td["ltp", "engaged"].all()
+        if clearance == 0:
+            assert gaps[0] < 0.1  # the best point grazes the wall's end
+        else:
+            assert gaps[picked[clearance]] >= 0.4
+            assert (gaps[:picked[clearance]] < 0.4).all()  # every better one grazes
+    assert picked == {0.0: 0, 0.4: picked[0.4]} and picked[0.4] > 0
+    with pytest.raises(ValueError, match="ltp.sight_clearance"):
+        LTPConfig(sight_clearance=-0.1)
