@@ -29,6 +29,7 @@ corridor: 0.3                     # m: half-width of the line of sight to the go
 near_distance: 0.0                # m: the goal drives when this near, in sight or not
 switch_margin: 0.0                # keep the current LTP unless another is this much better
 sight_clearance: 0.0              # > 0: drive to the best LTP whose straight line keeps this clearance (m)
+sight_keep: false                 # with sight_clearance: the LTP in force stays while its line is clear
 goal_over_human: true             # the goal, once near and in sight, ends a human LTP choice
 engage: always                    # always (Algorithm 2) | stalled: only once the goal stops getting nearer
 stall_steps: 50                   # steps without stall_progress m of new progress before LTPs engage

@@ -37,7 +37,9 @@ class LTPConfig:
     straight line from the robot keeps that many m from every return of the scan (and, with
     ``goal_distance: revealed``, that less half a cell from every cell of the revealed map),
     returns within that distance of the robot itself not counted; the best one when none of
-    them does (0: argmin H, as the paper).
+    them does (0: argmin H, as the paper). ``sight_keep`` (with ``sight_clearance``): the
+    point in force stays in force while its line keeps the clearance, and while no shown
+    point's line does (no switching back and forth as lines open and close).
     ``goal_over_human``: when the goal may drive directly, it does, and a human LTP choice in
     force is dropped (False: a human choice overrides even that).
 
@@ -97,6 +99,7 @@ class LTPConfig:
     near_distance: float = 0.0
     switch_margin: float = 0.0
     sight_clearance: float = 0.0
+    sight_keep: bool = False
     goal_over_human: bool = True
     engage: str = "always"
     stall_steps: int = 50

@@ -281,15 +281,19 @@ class LTPGoal(Transform):
     def _in_sight(self, best: torch.Tensor, index: torch.Tensor, ok: torch.Tensor,
                   pose: torch.Tensor, hits: torch.Tensor, hit_ok: torch.Tensor) -> torch.Tensor:
         """``best`` [N] replaced, for the robots whose LTPs may drive, by the best ranked of
-        the shown points whose straight line from the robot keeps ``sight_clearance`` (see
+        the shown points whose straight line from the robot keeps ``sight_clearance``; with
+        ``sight_keep`` the point in force stays while its line does (see
         :class:`~hmrl.ltp.LTPConfig`)."""
         cfg = self.config
         rows = (self._armed & (best >= 0)).nonzero().flatten()
         if not len(rows):
             return best
+        mem, k = self.memory, index.shape[1]
         here = pose[rows, :2]
-        ends = torch.gather(self.memory.xy[rows], 1,
-                            index[rows][..., None].expand(len(rows), index.shape[1], 2))
+        current = self._selected[rows]
+        current_ok = (current >= 0) & mem.valid[rows, current.clamp(min=0)]
+        slots = torch.cat((index[rows], current.clamp(min=0)[:, None]), 1)  # [R, k + 1]
+        ends = torch.gather(mem.xy[rows], 1, slots[..., None].expand(len(rows), k + 1, 2))
         reach = cfg.sight_clearance
         near = torch.linalg.vector_norm(hits[rows] - here[:, None], dim=-1) < reach
         clear = line_clearance(here, ends, hits[rows], hit_ok[rows] & ~near) >= reach
@@ -298,8 +302,14 @@ class LTPGoal(Transform):
             reach = reach - 0.5 * cfg.map_resolution
             near = torch.linalg.vector_norm(cells - here[:, None], dim=-1) < reach
             clear &= line_clearance(here, ends, cells, cells_ok & ~near) >= reach
+        chosen = first_in_sight(index[rows], ok[rows], clear[:, :k])
+        if cfg.sight_keep:  # the point in force stays while its line is clear, and when no
+            # shown point's is
+            none_clear = ~(ok[rows] & clear[:, :k]).any(-1)
+            keep = current_ok & (clear[:, k] | none_clear)
+            chosen = torch.where(keep, current, chosen)
         best = best.clone()
-        best[rows] = first_in_sight(index[rows], ok[rows], clear)
+        best[rows] = chosen
         return best
 
     def _map_goal_distance(self, pose: torch.Tensor, goal: torch.Tensor, hits: torch.Tensor,
