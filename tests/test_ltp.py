@@ -974,3 +974,26 @@ def test_sight_clearance_drives_to_the_best_point_it_can_reach_in_a_straight_lin
     assert picked == {0.0: 0, 0.4: picked[0.4]} and picked[0.4] > 0
     with pytest.raises(ValueError, match="ltp.sight_clearance"):
         LTPConfig(sight_clearance=-0.1)
+
+
+@pytest.mark.parametrize("keep", [False, True])
+def test_sight_keep_holds_the_point_in_force_while_its_line_stays_clear(keep):
+    """The wall scene above: the robot drives to the best point with a clear line. A better
+    ranked point with a clear line appears (put into the memory by hand): without
+    ``sight_keep`` the robot switches to it at the next step, with it the point in force
+    stays."""
+    arena = make_arena(boxes=[(1.5, 1.4, 0.1, 1.6, 0.0)], half=6.0)
+    config = LTPConfig(engage="always", w1=0.1, w2=1.3, sight_clearance=0.4, sight_keep=keep)
+    env, transform = ltp_env(arena, (0.0, 0.0, 0.0), (4.0, 1.5), config=config)
+    td = env.reset()
+    first = td["ltp", "selected"][0].clone()
+    memory = transform.memory
+    free = int((~memory.valid[0]).nonzero()[0])
+    better = torch.tensor([3.0, -1.5])  # 0.49 m from the wall's end along the line to it
+    memory.xy[0, free], memory.valid[0, free] = better, True
+    td["action"] = torch.tensor([[-1.0, 0.0]])  # stand still
+    out = env.step(td)["next"]
+    shown = out["ltp", "candidates"][0]
+    assert torch.isclose(shown, better).all(-1).nonzero()[0] < \
+        torch.isclose(shown, first).all(-1).nonzero()[0]  # it ranks above the point in force
+    torch.testing.assert_close(out["ltp", "selected"][0], first if keep else better)
