@@ -31,6 +31,14 @@
 #   within -2.3..+1.0; 1.0 rad did less in the cul-de-sacs (+6.0) and counted more times
 #   trapped; the sweep check turn_clearance (no turn that brings a near seen cell into view)
 #   lost most of the rescue (docs/ltp.md, "Turning round towards a point behind").
+# - sight_clearance: 0.2: the LTP that drives is the best ranked of the shown ten whose straight
+#   line from the robot passes no return nearer than 0.2 m (revealed-map cells: 0.1 m from
+#   their centres), i.e. does not run through or along an obstacle; less than the 0.35 m
+#   collision distance on purpose, so lines that graze a door jamb, which the policy drives
+#   round, stay allowed (0.3 and 0.4 left the robot circling in the start room, 0.15 did
+#   less). Tuning range A: +2.8 points over the five families (+0.8 / +0.6 / +7.0 by policy),
+#   office +6.3 [+0.1, +12.6], collisions lower in every family; range B (110000-110099):
+#   +2.1 [+1.0, +3.1] (docs/ltp.md, "Only points the robot can drive to straight").
 # The default of ltp_drl and hmdrl; ltp=paper is Table 1 (LTPs always engaged).
 defaults:
   - paper
@@ -45,3 +53,4 @@ goal_distance: revealed
 freeze_steps: 10
 still_steps: 10
 turn_angle: 1.5
+sight_clearance: 0.2
