@@ -1,0 +1,9 @@
+- experiment=ltp_drl
+- eval.checkpoint=docs/results/suite/hmcdm_300k_seed1/actor.pt
+- seed=0
+- bench.episodes=200
+- bench.epochs=4
+- bench.families=[cul_de_sac,rooms,office,clutter,maze]
+- bench.trajectories=0
+- eval.trace=true
+- name=ltp_drl
