@@ -252,7 +252,8 @@ def test_a_robot_frozen_on_its_point_gives_it_up_after_freeze_steps():
 
 
 def _guided_u_trap(operator_map: str, ltp_when: str = "always",
-                   ltp_config: LTPConfig | None = None, ltp_margin: float = 0.0):
+                   ltp_config: LTPConfig | None = None, ltp_margin: float = 0.0,
+                   ltp_sight: bool = False):
     """A U-trap open to the left, the goal behind its closed end, the robot inside looking
     out; LTPs with a simulated person choosing them on ``operator_map`` every step."""
     from hmrl.human import HMCDMFusion, HumanInput, MachineWeight, SimulatedOperator
@@ -262,7 +263,8 @@ def _guided_u_trap(operator_map: str, ltp_when: str = "always",
                               (0.0, -1.5, 1.0, 0.1, 0.0)], half=6.0)
     operator = SimulatedOperator(SimulatedOperatorConfig(
         map=operator_map, bout_probability=0.0, alert_response=0.0, ltp_guidance=True,
-        ltp_decision_every=1, ltp_error_rate=0.0, ltp_when=ltp_when, ltp_margin=ltp_margin))
+        ltp_decision_every=1, ltp_error_rate=0.0, ltp_when=ltp_when, ltp_margin=ltp_margin,
+        ltp_sight=ltp_sight))
     weight = MachineWeight()
     base = fixed_env(arena, (-0.3, 0.0, math.pi), (4.0, 0.0))
     env = TransformedEnv(base, Compose(LTPGoal(ltp_config or LTPConfig(enabled=True)),
@@ -287,6 +289,29 @@ def test_simulated_operator_presses_the_lowest_cost_to_go_candidate():
     assert not np.allclose(td["ltp", "selected"][0].double().numpy(), best)
     assert out["ltp", "pressed"].all() and out["ltp", "human"].all()
     assert out["ltp", "override"].all()
+
+
+def test_the_sight_chooser_ranks_only_points_whose_line_passed_the_test():
+    """With ``ltp_sight`` the person passes over the shown points whose straight line failed
+    the LTP stage's test (``("ltp", "in_sight")``, set by hand here): it presses the only
+    point left, not the one with the lowest cost-to-go."""
+    env, operator = _guided_u_trap("true", ltp_sight=True)
+    td = env.reset()
+    assert td["ltp", "in_sight"].shape == td["ltp", "shown"].shape and td["ltp", "in_sight"].all()
+    shown = td["ltp", "candidates"][0][td["ltp", "shown"][0]].double().numpy()
+    field, origin, shape = operator._true_field(0)
+    best = int(np.argmin([field[operator._cell(p, origin, shape)] for p in shown]))
+    selected = td["ltp", "selected"][0].double().numpy()
+    other = next(j for j in range(len(shown))
+                 if j != best and not np.allclose(shown[j], selected))
+    in_sight = torch.zeros_like(td["ltp", "in_sight"])
+    in_sight[0, other] = True
+    td["ltp", "in_sight"] = in_sight
+    td["action"] = torch.tensor([[-1.0, 0.0]])
+    out = env.step(td)["next"]
+    np.testing.assert_allclose(out["ltp", "selected"][0].double().numpy(), shown[other],
+                               atol=1e-5)
+    assert out["ltp", "pressed"].all()
 
 
 def test_evaluation_reports_ltp_use():
@@ -966,11 +991,15 @@ def test_sight_clearance_drives_to_the_best_point_it_can_reach_in_a_straight_lin
         selected = td["ltp", "selected"][0]
         picked[clearance] = int(torch.isclose(shown[0], selected).all(-1).nonzero()[0])
         assert td["ltp", "engaged"].all()
+        in_sight = td["ltp", "in_sight"][td["ltp", "shown"]]
         if clearance == 0:
             assert gaps[0] < 0.1  # the best point grazes the wall's end
+            assert in_sight.all()  # not tested
         else:
             assert gaps[picked[clearance]] >= 0.4
             assert (gaps[:picked[clearance]] < 0.4).all()  # every better one grazes
+            if goal_distance == "euclidean":  # the scan alone: the test is these distances
+                assert torch.equal(in_sight, gaps >= 0.4)
     assert picked == {0.0: 0, 0.4: picked[0.4]} and picked[0.4] > 0
     with pytest.raises(ValueError, match="ltp.sight_clearance"):
         LTPConfig(sight_clearance=-0.1)

@@ -106,7 +106,10 @@ class SimulatedOperatorConfig:
     who steps in when the robot is stuck and leaves a robot that makes progress alone).
     ``ltp_margin`` (m): while an LTP drives, press only when its cost-to-go exceeds the best
     shown one's by more than this (0: whenever they differ): a person who accepts the
-    system's target unless it is clearly worse. ``takeover_budget``: the largest share of
+    system's target unless it is clearly worse. ``ltp_sight``: rank only the shown points
+    whose straight line from the robot passed the LTP stage's line test (``("ltp",
+    "in_sight")``, ``ltp.sight_clearance``; all shown ones when none did): a person who does
+    not send the robot at a point behind a wall. ``takeover_budget``: the largest share of
     robot-steps (counted from ``bind``, over all robots and episodes) in which the operator
     may be in control; past it, the robots that would take over wait (1: no limit).
     ``budget_order``: who gets the budget when it binds: ``rotate`` (the default: the first
@@ -145,6 +148,7 @@ class SimulatedOperatorConfig:
     ltp_error_rate: float = 0.0
     ltp_when: str = "always"
     ltp_margin: float = 0.0
+    ltp_sight: bool = False
     takeover_budget: float = 1.0
     budget_order: str = "rotate"
     lapse_probability: float = 0.0
@@ -493,6 +497,9 @@ class SimulatedOperator:
         shown = tensordict["ltp", "shown"].numpy()
         selected = tensordict["ltp", "selected"].double().numpy()
         engaged = tensordict["ltp", "engaged"].reshape(n).numpy()
+        if cfg.ltp_sight:  # only points the robot can drive to straight, when there are any
+            sight = shown & tensordict["ltp", "in_sight"].numpy()
+            shown = np.where(sight.any(-1, keepdims=True), sight, shown)
         looks = steps % cfg.ltp_decision_every == 0
         if cfg.ltp_when == "stalled":
             looks &= tensordict["ltp", "armed"].reshape(n).numpy()

@@ -11,6 +11,8 @@ it. Put it *before* the observation concatenation::
 Outputs (``[N, ...]``): ``("ltp", "candidates")`` ``[N, k, 2]`` world-frame xy of the ``k``
 best points (best first, as shown to an operator as 0..k-1), ``("ltp", "scores")`` ``[N, k]``
 (H; ``inf`` where fewer are stored), ``("ltp", "shown")`` ``[N, k]`` bool, ``("ltp",
+"in_sight")`` ``[N, k]`` False where that point's straight line from the robot failed the
+``sight_clearance`` test (tested only while LTPs may drive, True elsewhere), ``("ltp",
 "selected")`` ``[N, 2]`` the point driven to (the global goal when none), ``("ltp",
 "engaged")`` ``[N, 1]`` an LTP (not the goal) drives, ``("ltp", "armed")`` ``[N, 1]`` LTPs
 may drive (always with ``engage=always``; after a stall with ``stalled``), ``("ltp",
@@ -63,8 +65,8 @@ from hmrl.ltp.turning import sweep_is_clear, turn_update
 
 __all__ = ["LTPGoal", "add_ltp"]
 
-_OUT = ("candidates", "scores", "shown", "selected", "engaged", "armed", "count", "human",
-        "override", "pressed", "turn", "global_goal_polar")
+_OUT = ("candidates", "scores", "shown", "in_sight", "selected", "engaged", "armed", "count",
+        "human", "override", "pressed", "turn", "global_goal_polar")
 #: per-robot decision state besides the two memories (attributes ``_<name>``)
 _DECISION_STATE = ("selected", "steps_on", "human", "shown", "shown_ok", "best", "since",
                    "armed", "seen", "origin", "field", "has_field", "field_age", "map_changed",
@@ -232,8 +234,9 @@ class LTPGoal(Transform):
                             cfg.obstacle_penalty, d_g)
         index, ok = rank_candidates(scores, mem.valid, cfg.top_k)
         best = torch.where(ok[:, 0], index[:, 0], -1)
+        in_sight = torch.ones_like(ok)
         if cfg.sight_clearance > 0:  # the best one the robot can drive to in a straight line
-            best = self._in_sight(best, index, ok, pose, hits, hit_ok)
+            best = self._in_sight(best, index, ok, pose, hits, hit_ok, in_sight)
         if cfg.switch_margin > 0:  # hysteresis: keep the current LTP unless clearly beaten
             current = self._selected.clamp(min=0)
             kept = (self._selected >= 0) & mem.valid[rows, current] & (
@@ -267,6 +270,7 @@ class LTPGoal(Transform):
             "candidates": torch.gather(mem.xy, 1, index[..., None].expand(n, cfg.top_k, 2)),
             "scores": shown_scores,
             "shown": ok,
+            "in_sight": in_sight,
             "selected": target,
             "engaged": (chosen >= 0)[:, None],
             "armed": self._armed[:, None].clone(),
@@ -279,11 +283,13 @@ class LTPGoal(Transform):
         }
 
     def _in_sight(self, best: torch.Tensor, index: torch.Tensor, ok: torch.Tensor,
-                  pose: torch.Tensor, hits: torch.Tensor, hit_ok: torch.Tensor) -> torch.Tensor:
+                  pose: torch.Tensor, hits: torch.Tensor, hit_ok: torch.Tensor,
+                  in_sight: torch.Tensor) -> torch.Tensor:
         """``best`` [N] replaced, for the robots whose LTPs may drive, by the best ranked of
         the shown points whose straight line from the robot keeps ``sight_clearance``; with
         ``sight_keep`` the point in force stays while its line does (see
-        :class:`~hmrl.ltp.LTPConfig`)."""
+        :class:`~hmrl.ltp.LTPConfig`). Writes the test of the shown points, in rank order,
+        into those rows of ``in_sight`` [N, k]."""
         cfg = self.config
         rows = (self._armed & (best >= 0)).nonzero().flatten()
         if not len(rows):
@@ -303,6 +309,7 @@ class LTPGoal(Transform):
             near = torch.linalg.vector_norm(cells - here[:, None], dim=-1) < reach
             clear &= line_clearance(here, ends, cells, cells_ok & ~near) >= reach
         chosen = first_in_sight(index[rows], ok[rows], clear[:, :k])
+        in_sight[rows] = clear[:, :k]
         if cfg.sight_keep:  # the point in force stays while its line is clear, and when no
             # shown point's is
             none_clear = ~(ok[rows] & clear[:, :k]).any(-1)
@@ -483,6 +490,7 @@ class LTPGoal(Transform):
         self._out = {k: v.clone() for k, v in state["out"].items()}
         self._out.setdefault("armed", self._armed[:, None].clone())  # saved before it existed
         self._out.setdefault("turn", self._turning[:, None].clone())
+        self._out.setdefault("in_sight", torch.ones_like(self._shown_ok))
 
     def transform_observation_spec(self, observation_spec: Composite) -> Composite:
         n, k = observation_spec.shape[0], self.config.top_k
@@ -490,6 +498,7 @@ class LTPGoal(Transform):
         observation_spec[self.prefix] = Composite(
             candidates=Unbounded(shape=(n, k, 2)), scores=Unbounded(shape=(n, k)),
             shown=Categorical(2, shape=(n, k), dtype=torch.bool),
+            in_sight=Categorical(2, shape=(n, k), dtype=torch.bool),
             selected=Unbounded(shape=(n, 2)), engaged=Categorical(2, **boolean),
             armed=Categorical(2, **boolean),
             count=Bounded(0, self.config.capacity, shape=(n, 1), dtype=torch.int64),
