@@ -12,3 +12,4 @@ simulated:
   ltp_when: stalled        # looks only while LTPs may drive (the robot has stalled)
   ltp_margin: 1.0          # m: overrides the system's target only when a shown one is >= 1 m nearer
                            # (both chosen on the tuning range, docs/results.md "The HM-DRL chooser")
+  ltp_sight: false         # true: ranks only the LTPs whose line passed the sight test (tuning range: +1.3 [-0.7, +3.3], not adopted)
