@@ -37,7 +37,10 @@ def test_demo_suite_table(tmp_path, capsys, monkeypatch):
 
     from hmrl import demo
 
-    monkeypatch.setattr(demo, "MODELS", {k: demo.MODELS[k] for k in ("basic_drl", "ltp_drl")})
+    # two of the systems, with short episodes (the table's shape is under test, not success)
+    monkeypatch.setattr(demo, "MODELS", {
+        k: (demo.MODELS[k][0], [*demo.MODELS[k][1], "env.termination.max_steps=60"])
+        for k in ("basic_drl", "ltp_drl")})
     demo._suite(argparse.Namespace(out=tmp_path, seed=0, suite_episodes=1,
                                    suite_families=["rooms"]))
     suite = [line for line in capsys.readouterr().out.splitlines()
