@@ -120,6 +120,7 @@ def test_evaluate_runs_covers_every_checkpoint_and_resumes(tmp_path, capsys):
 ABLATIONS = sorted(p.stem for p in (CONF / "ablation").glob("*.yaml"))
 
 
+@pytest.mark.slow  # ~20 s of Hydra composition over every swept value: `make test-slow` (and CI)
 @pytest.mark.parametrize("ablation", ABLATIONS)
 def test_every_ablation_composes_with_each_swept_value(ablation):
     """Each ablation's sweeper params name real options: every value composes and validates."""
