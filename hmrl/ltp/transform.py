@@ -297,9 +297,10 @@ class LTPGoal(Transform):
         mem, k = self.memory, index.shape[1]
         here = pose[rows, :2]
         current = self._selected[rows]
-        current_ok = (current >= 0) & mem.valid[rows, current.clamp(min=0)]
-        slots = torch.cat((index[rows], current.clamp(min=0)[:, None]), 1)  # [R, k + 1]
-        ends = torch.gather(mem.xy[rows], 1, slots[..., None].expand(len(rows), k + 1, 2))
+        slots = index[rows]
+        if cfg.sight_keep:  # the point in force is tested too, as column k
+            slots = torch.cat((slots, current.clamp(min=0)[:, None]), 1)
+        ends = torch.gather(mem.xy[rows], 1, slots[..., None].expand(*slots.shape, 2))
         reach = cfg.sight_clearance
         near = torch.linalg.vector_norm(hits[rows] - here[:, None], dim=-1) < reach
         clear = line_clearance(here, ends, hits[rows], hit_ok[rows] & ~near) >= reach
@@ -312,6 +313,7 @@ class LTPGoal(Transform):
         in_sight[rows] = clear[:, :k]
         if cfg.sight_keep:  # the point in force stays while its line is clear, and when no
             # shown point's is
+            current_ok = (current >= 0) & mem.valid[rows, current.clamp(min=0)]
             none_clear = ~(ok[rows] & clear[:, :k]).any(-1)
             keep = current_ok & (clear[:, k] | none_clear)
             chosen = torch.where(keep, current, chosen)
