@@ -16,6 +16,7 @@ from hmrl.ltp import (
     LTPGoal,
     LTPMemory,
     gap_candidates,
+    goal_blocked,
     goal_in_sight,
     insert_points,
     ltp_scores,
@@ -137,6 +138,44 @@ def test_goal_in_sight_needs_a_clear_corridor_and_the_distance():
     assert far.tolist() == [False, False]
     behind = goal_in_sight(ranges, beams.float(), pose, -goal, max_distance=3.0, corridor=0.3)
     assert behind.tolist() == [False, False]
+
+
+def test_goal_blocked_by_a_return_in_the_rectangle_towards_the_goal():
+    """A return 1 m out at -7.5 deg lies 0.13 m off the line to a goal straight ahead (inside
+    the 0.3 m half-width); one at 37.5 deg lies 0.61 m off (outside)."""
+    beams = twelve_beams().float()
+    pose = torch.zeros(3, 3)
+    goal = torch.tensor([[3.0, 0.0], [3.0, 0.0], [0.8, 0.0]])
+    ranges = torch.full((3, 12), 10.0)
+    ranges[0, 5] = 1.0  # -7.5 deg: ahead 0.99 m, side -0.13 m
+    ranges[1, 8] = 1.0  # 37.5 deg: ahead 0.79 m, side 0.61 m
+    ranges[2, 5] = 1.0  # the goal 0.8 m ahead, nearer than the return
+    blocked = goal_blocked(ranges, beams, pose, goal, block_distance=1.5, corridor=0.3)
+    assert blocked.tolist() == [True, False, False]
+    short = goal_blocked(ranges, beams, pose, goal, block_distance=0.9, corridor=0.3)
+    assert short.tolist() == [False, False, False]  # 0.99 m ahead is beyond 0.9 m
+    behind = goal_blocked(ranges, beams, pose, -goal, block_distance=1.5, corridor=0.3)
+    assert behind.tolist() == [False, False, False]  # outside the field of view
+
+
+@pytest.mark.parametrize("block_distance", [0.0, 1.5])
+def test_a_wall_on_the_way_to_the_goal_arms_the_ltps_with_block_distance(block_distance):
+    """A wall 1.2 m ahead across the line to the goal arms the LTPs at the first step with
+    block_distance 1.5 m, and they stay armed after the robot turns away from it until new
+    progress; without it nothing arms before the stall."""
+    arena = make_arena(boxes=[(1.3, 0.0, 0.05, 1.5, 0.0)], half=6.0)  # wall x 1.25 .. 1.35
+    config = LTPConfig(engage="stalled", stall_steps=50, block_distance=block_distance,
+                       still_steps=0)
+    env, _ = ltp_env(arena, (0.0, 0.0, 0.0), (4.0, 0.0), config=config)
+    td = env.reset()
+    armed = []
+    for _ in range(6):  # turns towards +y and drives a little: no progress to the goal
+        td["action"] = torch.tensor([[0.3, 1.0]])
+        td = env.step(td)["next"]
+        armed.append(bool(td["ltp", "armed"][0]))
+    assert armed == [bool(block_distance)] * 6
+    with pytest.raises(ValueError, match="ltp.block_distance needs ltp.engage=stalled"):
+        LTPConfig(engage="always", block_distance=1.0)
 
 
 def ltp_env(arena, start, goal, n=1, config=None):

@@ -37,6 +37,7 @@ stall_progress: 0.2               # m
 stall_release: true               # stalled: LTPs stop at the next new progress (false: stay on)
 still_steps: 0                    # > 0 (stalled): also stalled once the robot stayed within
 still_distance: 0.1               #   still_distance m of one place for that many steps (off)
+block_distance: 0.0               # > 0 m (stalled): also stalled while an obstacle lies that near on the straight way to the goal
 turn_angle: 0.0                   # > 0 rad: turn in place towards an LTP this far off the heading
 turn_stop: 0.3                    #   once the robot rested turn_steps steps, until within
 turn_steps: 5                     #   turn_stop rad ahead (a rotate recovery; not in the paper: off)

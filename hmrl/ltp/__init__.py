@@ -11,7 +11,7 @@ from hmrl.ltp.candidates import (
     sector_windows,
 )
 from hmrl.ltp.config import LTPConfig
-from hmrl.ltp.heuristic import goal_in_sight, ltp_scores, rank_candidates
+from hmrl.ltp.heuristic import goal_blocked, goal_in_sight, ltp_scores, rank_candidates
 from hmrl.ltp.memory import LTPMemory, insert_points, within
 from hmrl.ltp.transform import LTPGoal, add_ltp
 from hmrl.ltp.turning import TurnInPlace, sweep_is_clear, turn_update
@@ -25,6 +25,7 @@ __all__ = [
     "endpoints",
     "gap_candidates",
     "opening_candidates",
+    "goal_blocked",
     "goal_in_sight",
     "insert_points",
     "ltp_scores",

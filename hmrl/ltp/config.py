@@ -50,8 +50,12 @@ class LTPConfig:
     much nearer than ever, else for the rest of the episode). ``still_steps`` > 0 (stalled
     only): the robot also counts as stalled once it has stayed within ``still_distance`` m of
     one place for that many consecutive steps (turning in place counts as staying), and LTPs
-    then drive until the same next new progress (0: off). The memory is built and shown
-    either way; a human choice drives in both.
+    then drive until the same next new progress (0: off). ``block_distance`` > 0 (stalled
+    only): the robot also counts as stalled while the goal is in the field of view and a
+    return lies within that many m ahead in the corridor of half-width ``corridor`` towards
+    it (driving straight at the goal meets an obstacle that soon), LTPs again driving until
+    the next new progress (0: off). The memory is built and shown either way; a human
+    choice drives in both.
 
     Turning in place (:mod:`hmrl.ltp.turning`): ``turn_angle`` > 0: once the robot has stayed
     within ``still_distance`` m of one place for ``turn_steps`` steps while an LTP drives
@@ -107,6 +111,7 @@ class LTPConfig:
     stall_release: bool = True
     still_steps: int = 0
     still_distance: float = 0.1
+    block_distance: float = 0.0
     turn_angle: float = 0.0
     turn_stop: float = 0.3
     turn_steps: int = 5
@@ -129,7 +134,8 @@ class LTPConfig:
                 raise ValueError(f"ltp.{name} must be > 0, got {getattr(self, name)}")
         for name in ("obstacle_clearance", "direct_distance", "corridor", "w1", "w2",
                      "near_distance", "switch_margin", "sight_clearance", "map_inflation",
-                     "freeze_steps", "still_steps", "turn_angle", "turn_clearance"):
+                     "freeze_steps", "still_steps", "turn_angle", "turn_clearance",
+                     "block_distance"):
             if getattr(self, name) < 0:
                 raise ValueError(f"ltp.{name} must be >= 0, got {getattr(self, name)}")
         if self.gap_target not in ("edge_midpoint", "opening"):
@@ -137,6 +143,9 @@ class LTPConfig:
                              f"{self.gap_target!r}")
         if self.engage not in ("always", "stalled"):
             raise ValueError(f"ltp.engage must be always or stalled, got {self.engage!r}")
+        if self.block_distance > 0 and self.engage != "stalled":
+            raise ValueError("ltp.block_distance needs ltp.engage=stalled (with engage=always "
+                             "LTPs drive anyway)")
         if self.goal_distance not in ("euclidean", "revealed"):
             raise ValueError(f"ltp.goal_distance must be euclidean or revealed, got "
                              f"{self.goal_distance!r}")

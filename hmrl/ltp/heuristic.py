@@ -20,7 +20,8 @@ import torch
 
 from hmrl.geometry import wrap_angle
 
-__all__ = ["first_in_sight", "goal_in_sight", "line_clearance", "ltp_scores", "rank_candidates"]
+__all__ = ["first_in_sight", "goal_blocked", "goal_in_sight", "line_clearance", "ltp_scores",
+           "rank_candidates"]
 
 
 def ltp_scores(xy: torch.Tensor, pose: torch.Tensor, goal_xy: torch.Tensor,
@@ -68,6 +69,27 @@ def goal_in_sight(ranges: torch.Tensor, beam_angles: torch.Tensor, pose: torch.T
     in_corridor = (beam_angles[None, :] - bearing[:, None]).abs() <= half[:, None]
     clear = torch.where(in_corridor, ranges >= distance[:, None], True).all(-1)
     return (distance <= max_distance) & in_view & clear
+
+
+def goal_blocked(ranges: torch.Tensor, beam_angles: torch.Tensor, pose: torch.Tensor,
+                 goal_xy: torch.Tensor, block_distance: float, corridor: float
+                 ) -> torch.Tensor:
+    """``[N]``: the goal lies inside the scan's field of view and a return of the scan
+    (``ranges`` [N, B] at robot-frame ``beam_angles`` [B], rad) lies in the rectangle of
+    half-width ``corridor`` (m) that runs from the robot towards the goal for
+    ``block_distance`` m or up to the goal if it is nearer: driving straight at the goal
+    meets an obstacle that soon (world-frame ``pose`` [N, 3], ``goal_xy`` [N, 2])."""
+    delta = goal_xy - pose[:, :2]
+    distance = torch.linalg.vector_norm(delta, dim=-1)
+    bearing = wrap_angle(torch.atan2(delta[:, 1], delta[:, 0]) - pose[:, 2])
+    spacing = float(beam_angles[1] - beam_angles[0]) if beam_angles.numel() > 1 else math.pi
+    in_view = bearing.abs() <= float(beam_angles.abs().max()) + 0.5 * spacing
+    off = beam_angles[None, :] - bearing[:, None]  # [N, B], beam angle off the goal's line
+    ahead = ranges * torch.cos(off)
+    side = ranges * torch.sin(off)
+    reach = distance.clamp(max=block_distance)[:, None]
+    inside = (ahead > 0) & (ahead < reach) & (side.abs() <= corridor)
+    return in_view & inside.any(-1)
 
 
 def line_clearance(start: torch.Tensor, ends: torch.Tensor, obstacles: torch.Tensor,

@@ -48,6 +48,7 @@ from hmrl.ltp.candidates import (
 from hmrl.ltp.config import LTPConfig
 from hmrl.ltp.heuristic import (
     first_in_sight,
+    goal_blocked,
     goal_in_sight,
     line_clearance,
     ltp_scores,
@@ -227,7 +228,9 @@ class LTPGoal(Transform):
         to_goal = torch.linalg.vector_norm(goal - pose[:, :2], dim=-1)
         if cfg.still_steps > 0 or cfg.turn_angle > 0:
             self._track_rest(pose)
-        self._armed = self._stalled(to_goal)
+        blocked = goal_blocked(ranges, beams, pose, goal, cfg.block_distance, cfg.corridor) \
+            if cfg.block_distance > 0 else None
+        self._armed = self._stalled(to_goal, blocked)
         d_g = self._map_goal_distance(pose, goal, hits, hit_ok) \
             if cfg.goal_distance == "revealed" else None
         scores = ltp_scores(mem.xy, pose, goal, mem.near_obstacle, cfg.w1, cfg.w2,
@@ -385,10 +388,12 @@ class LTPGoal(Transform):
         self._rest = torch.where(rest, self._rest + 1, 0)
         self._rest_anchor = torch.where(rest[:, None], self._rest_anchor, pose[:, :2])
 
-    def _stalled(self, to_goal: torch.Tensor) -> torch.Tensor:
+    def _stalled(self, to_goal: torch.Tensor, blocked: torch.Tensor | None = None
+                 ) -> torch.Tensor:
         """Updates the progress record with this step's goal distance ``to_goal`` [N] (m);
         True where LTPs may drive this step (every robot with ``engage=always``); with
-        ``still_steps``, also where the rest record (:meth:`_track_rest`) is that long."""
+        ``still_steps``, also where the rest record (:meth:`_track_rest`) is that long; with
+        ``block_distance``, also where ``blocked`` [N] (:func:`goal_blocked`)."""
         cfg = self.config
         if cfg.engage == "always":  # no bookkeeping on the hot path when it decides nothing
             return torch.ones_like(self._armed)
@@ -397,9 +402,13 @@ class LTPGoal(Transform):
         self._since = torch.where(improved, 0, self._since + 1)
         stalled = self._since >= cfg.stall_steps
         if cfg.still_steps > 0:  # standing (or turning) in one place stalls as well
+            stalled = stalled | (self._rest >= cfg.still_steps)
+        if blocked is not None:  # so does heading for an obstacle on the way to the goal
+            stalled = stalled | blocked
+        if cfg.still_steps > 0 or blocked is not None:
             # once armed it stays armed until new progress (the robot that starts moving
             # after standing still is no longer still, and must not fall back to the goal)
-            stalled = stalled | (self._rest >= cfg.still_steps) | (self._armed & ~improved)
+            stalled = stalled | (self._armed & ~improved)
         return stalled if cfg.stall_release else self._armed | stalled
 
     def _write(self, td: TensorDictBase, out: dict) -> TensorDictBase:
