@@ -59,14 +59,26 @@ def test_resume_without_checkpoint_fails(tmp_path):
         train(compose_run(*TINY, "resume=true"), tmp_path)
 
 
-@pytest.mark.parametrize("experiment", sorted(p.stem for p in (CONF / "experiment").glob("*")))
+EXPERIMENTS = sorted(p.stem for p in (CONF / "experiment").glob("*.yaml"))
+PAPER_SYSTEMS = ["basic_drl", "hmcdm", "ltp_drl", "hmdrl", "human_only"]
+
+
+@pytest.mark.parametrize("experiment", PAPER_SYSTEMS)
+def test_the_paper_systems_compose(experiment):
+    cfg = compose_run(f"experiment={experiment}")
+    assert cfg.name == experiment
+
+
+@pytest.mark.slow  # ~10 s of Hydra composition over ~30 files: `make test-slow` (and CI)
+@pytest.mark.parametrize("experiment", sorted(set(EXPERIMENTS) - set(PAPER_SYSTEMS)))
 def test_every_experiment_composes(experiment):
     cfg = compose_run(f"experiment={experiment}")
     assert cfg.name == experiment
 
 
+# env: tests/test_configs.py composes and builds every env option
 @pytest.mark.parametrize("group", ["model", "train", "eval", "logger", "algo", "fusion", "human",
-                                   "ltp", "env"])
+                                   "ltp"])
 def test_every_group_option_composes(group):
     options = sorted(p.stem for p in (CONF / group).glob("*.yaml"))
     assert options
@@ -258,12 +270,13 @@ def _evals(run_dir):
 
 def test_periodic_evaluation_at_its_frames_also_after_a_resume(tmp_path):
     whole, split = tmp_path / "whole", tmp_path / "split"
-    train(compose_run(*EVALS, "train.total_frames=400"), whole)
-    train(compose_run(*EVALS, "train.total_frames=200"), split)
-    train(compose_run(*EVALS, "train.total_frames=400", "resume=true"), split)
+    every = ["train.eval_every_frames=80"]
+    train(compose_run(*EVALS, *every, "train.total_frames=240"), whole)
+    train(compose_run(*EVALS, *every, "train.total_frames=120"), split)
+    train(compose_run(*EVALS, *every, "train.total_frames=240", "resume=true"), split)
     rows, ref = _evals(split), _evals(whole)
-    # due at the first batch (40 frames), then every 160 frames; the cadence survives a resume
-    assert [int(r["frames"]) for r in rows] == [int(r["frames"]) for r in ref] == [40, 200, 360]
+    # due at the first batch (40 frames), then every 80 frames; the cadence survives a resume
+    assert [int(r["frames"]) for r in rows] == [int(r["frames"]) for r in ref] == [40, 120, 200]
     assert [r["success_rate"] for r in rows] == [r["success_rate"] for r in ref]
     assert all(int(r["episodes"]) == 2 for r in rows)
     train_s = [float(r["train_s"]) for r in rows]
