@@ -292,10 +292,17 @@ def test_a_robot_frozen_on_its_point_gives_it_up_after_freeze_steps():
 
 def _guided_u_trap(operator_map: str, ltp_when: str = "always",
                    ltp_config: LTPConfig | None = None, ltp_margin: float = 0.0,
-                   ltp_sight: bool = False):
+                   ltp_sight: bool = False, alert_window: int | None = None):
     """A U-trap open to the left, the goal behind its closed end, the robot inside looking
-    out; LTPs with a simulated person choosing them on ``operator_map`` every step."""
-    from hmrl.human import HMCDMFusion, HumanInput, MachineWeight, SimulatedOperator
+    out; LTPs with a simulated person choosing them on ``operator_map`` every step; with
+    ``alert_window``, the console's stagnation alert on that window."""
+    from hmrl.human import (
+        HMCDMFusion,
+        HumanInput,
+        MachineWeight,
+        SimulatedOperator,
+        alert_detector,
+    )
     from hmrl.human.operators import SimulatedOperatorConfig
 
     arena = make_arena(boxes=[(1.0, 0.0, 0.1, 1.5, 0.0), (0.0, 1.5, 1.0, 0.1, 0.0),
@@ -306,9 +313,10 @@ def _guided_u_trap(operator_map: str, ltp_when: str = "always",
         ltp_sight=ltp_sight))
     weight = MachineWeight()
     base = fixed_env(arena, (-0.3, 0.0, math.pi), (4.0, 0.0))
+    alert = [] if alert_window is None else [alert_detector(alert_window)]
     env = TransformedEnv(base, Compose(LTPGoal(ltp_config or LTPConfig(enabled=True)),
                                        nav_observation(),
-                                       LocalOptimumDetector(), HMCDMFusion(weight),
+                                       LocalOptimumDetector(), *alert, HMCDMFusion(weight),
                                        HumanInput(operator, weight)))
     return env, operator
 
@@ -635,6 +643,26 @@ def test_the_chooser_steps_in_only_while_ltps_may_drive_when_asked(ltp_when):
         assert pressed[0]
     else:
         assert not any(pressed[:3]) and any(pressed[3:])
+
+
+def test_the_alert_chooser_presses_only_while_the_console_alert_is_raised():
+    """ltp_when=alert: LTPs drive from the first step, but the person presses only once the
+    stagnation alert is up (the robot standing still for the 4-step alert window)."""
+    env, _ = _guided_u_trap("true", "alert", alert_window=4)
+    td = env.reset()
+    pressed, alert = [], []
+    for _ in range(8):
+        td["action"] = torch.tensor([[-1.0, 0.0]])  # v = 0: standing still
+        td = env.step(td)["next"]
+        pressed.append(bool(td["ltp", "pressed"].any()))
+        alert.append(bool(td["human", "alert"].any()))
+    first = alert.index(True)
+    assert not any(pressed[:first + 1]) and any(pressed[first + 1:])  # it sees last step's alert
+    env, _ = _guided_u_trap("true", "alert")  # no alert in the stack: a clear error
+    td = env.reset()
+    td["action"] = torch.tensor([[-1.0, 0.0]])
+    with pytest.raises(KeyError, match="ltp_when=alert needs the stagnation alert"):
+        env.step(td)
 
 
 @pytest.mark.parametrize("margin", [0.0, 50.0])

@@ -102,8 +102,11 @@ class SimulatedOperatorConfig:
     ``sensor``: only what the lidar has revealed this episode, unseen space free, as a person
     at the console sees it) when it is not the one being driven to; with ``ltp_error_rate``
     it presses a random shown number instead. ``ltp_when``: ``always`` (it looks whenever
-    LTPs are shown) or ``stalled`` (only while LTPs may drive, ``("ltp", "armed")``: a person
-    who steps in when the robot is stuck and leaves a robot that makes progress alone).
+    LTPs are shown), ``stalled`` (only while LTPs may drive, ``("ltp", "armed")``: a person
+    who steps in when the robot is stuck and leaves a robot that makes progress alone) or
+    ``alert`` (only while the console's stagnation alert is raised, ``("human", "alert")``:
+    the robot has moved less than 0.2 m in the alert window; a person who watches another
+    screen until the console calls, as in the paper's H-MCDM).
     ``ltp_margin`` (m): while an LTP drives, press only when its cost-to-go exceeds the best
     shown one's by more than this (0: whenever they differ): a person who accepts the
     system's target unless it is clearly worse. ``ltp_sight``: rank only the shown points
@@ -172,8 +175,9 @@ class SimulatedOperatorConfig:
                              f"doubt_window, got {self.doubt_warmup}, {self.doubt_window}")
         if self.map not in ("true", "sensor"):
             raise ValueError(f"operator map must be 'true' or 'sensor', got {self.map!r}")
-        if self.ltp_when not in ("always", "stalled"):
-            raise ValueError(f"ltp_when must be 'always' or 'stalled', got {self.ltp_when!r}")
+        if self.ltp_when not in ("always", "stalled", "alert"):
+            raise ValueError(f"ltp_when must be 'always', 'stalled' or 'alert', got "
+                             f"{self.ltp_when!r}")
         if self.compensation not in ("none", "full"):
             raise ValueError(f"compensation must be 'none' or 'full', got {self.compensation!r}")
         if self.ltp_decision_every < 1:
@@ -503,6 +507,12 @@ class SimulatedOperator:
         looks = steps % cfg.ltp_decision_every == 0
         if cfg.ltp_when == "stalled":
             looks &= tensordict["ltp", "armed"].reshape(n).numpy()
+        elif cfg.ltp_when == "alert":
+            alert = tensordict.get(("human", "alert"), None)
+            if alert is None:
+                raise KeyError("SimulatedOperator: ltp_when=alert needs the stagnation alert "
+                               "('human', 'alert'; hmrl.human.alert_detector) in the env")
+            looks &= alert.reshape(n).numpy()
         for i in np.flatnonzero(looks):
             ok = np.flatnonzero(shown[i])
             if ok.size == 0:
