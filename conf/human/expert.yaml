@@ -21,7 +21,7 @@ simulated:
   ltp_guidance: false      # picks local target points (HM-DRL; see human/ltp_guide)
   ltp_decision_every: 10
   ltp_error_rate: 0.0
-  ltp_when: always         # always: looks whenever LTPs are shown | stalled: only while LTPs may drive
+  ltp_when: always         # always: looks whenever LTPs are shown | stalled: only while LTPs may drive | alert: only while the stagnation alert is up
   ltp_margin: 0.0          # m: overrides a driving LTP only when the best shown one is this much nearer (cost-to-go)
   ltp_sight: false         # rank only the shown LTPs whose line from the robot passed the sight test
   takeover_budget: 1.0     # largest share of robot-steps in control (1: no limit)
