@@ -292,7 +292,8 @@ def test_a_robot_frozen_on_its_point_gives_it_up_after_freeze_steps():
 
 def _guided_u_trap(operator_map: str, ltp_when: str = "always",
                    ltp_config: LTPConfig | None = None, ltp_margin: float = 0.0,
-                   ltp_sight: bool = False, alert_window: int | None = None):
+                   ltp_sight: bool = False, alert_window: int | None = None,
+                   ltp_rank: str = "goal"):
     """A U-trap open to the left, the goal behind its closed end, the robot inside looking
     out; LTPs with a simulated person choosing them on ``operator_map`` every step; with
     ``alert_window``, the console's stagnation alert on that window."""
@@ -310,7 +311,7 @@ def _guided_u_trap(operator_map: str, ltp_when: str = "always",
     operator = SimulatedOperator(SimulatedOperatorConfig(
         map=operator_map, bout_probability=0.0, alert_response=0.0, ltp_guidance=True,
         ltp_decision_every=1, ltp_error_rate=0.0, ltp_when=ltp_when, ltp_margin=ltp_margin,
-        ltp_sight=ltp_sight))
+        ltp_sight=ltp_sight, ltp_rank=ltp_rank))
     weight = MachineWeight()
     base = fixed_env(arena, (-0.3, 0.0, math.pi), (4.0, 0.0))
     alert = [] if alert_window is None else [alert_detector(alert_window)]
@@ -643,6 +644,31 @@ def test_the_chooser_steps_in_only_while_ltps_may_drive_when_asked(ltp_when):
         assert pressed[0]
     else:
         assert not any(pressed[:3]) and any(pressed[3:])
+
+
+def test_the_route_chooser_adds_the_way_to_the_point():
+    """ltp_rank=route: the person presses the shown point with the least straight-line
+    distance from the robot plus cost-to-go, not the least cost-to-go alone."""
+    picks = {}
+    for rank in ("goal", "route"):
+        env, operator = _guided_u_trap("true", ltp_rank=rank)
+        td = env.reset()
+        td["action"] = torch.tensor([[-1.0, 0.0]])
+        out = env.step(td)["next"]
+        shown = td["ltp", "candidates"][0][td["ltp", "shown"][0]].double().numpy()
+        field, origin, shape = operator._true_field(0)
+        cost = np.array([field[operator._cell(p, origin, shape)] for p in shown])
+        here = td["pose"][0, :2].double().numpy()
+        if rank == "route":
+            cost = cost + np.linalg.norm(shown - here, axis=-1)
+        np.testing.assert_allclose(out["ltp", "selected"][0].double().numpy(),
+                                   shown[int(np.argmin(cost))], atol=1e-5)
+        picks[rank] = out["ltp", "selected"][0].double().numpy()
+    assert not np.allclose(picks["goal"], picks["route"])  # the case tells them apart
+    with pytest.raises(ValueError, match="ltp_rank"):
+        from hmrl.human.operators import SimulatedOperatorConfig
+
+        SimulatedOperatorConfig(ltp_rank="shortest")
 
 
 def test_the_alert_chooser_presses_only_while_the_console_alert_is_raised():

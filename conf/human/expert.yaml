@@ -24,6 +24,7 @@ simulated:
   ltp_when: always         # always: looks whenever LTPs are shown | stalled: only while LTPs may drive | alert: only while the stagnation alert is up
   ltp_margin: 0.0          # m: overrides a driving LTP only when the best shown one is this much nearer (cost-to-go)
   ltp_sight: false         # rank only the shown LTPs whose line from the robot passed the sight test
+  ltp_rank: goal           # goal: by cost-to-go from the point | route: + the straight way from the robot to it
   takeover_budget: 1.0     # largest share of robot-steps in control (1: no limit)
   lapse_probability: 0.0    # per engaged step: attention lapses, the stick held still
   lapse_steps: [5, 20]      # steps a lapse lasts

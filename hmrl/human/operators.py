@@ -112,7 +112,11 @@ class SimulatedOperatorConfig:
     system's target unless it is clearly worse. ``ltp_sight``: rank only the shown points
     whose straight line from the robot passed the LTP stage's line test (``("ltp",
     "in_sight")``, ``ltp.sight_clearance``; all shown ones when none did): a person who does
-    not send the robot at a point behind a wall. ``takeover_budget``: the largest share of
+    not send the robot at a point behind a wall. ``ltp_rank``: ``goal`` (a point's
+    cost-to-go to the goal) or ``route`` (the straight-line distance from the robot to the
+    point plus its cost-to-go: the length of the way through it; the margin then compares
+    routes): a person who weighs the detour to a point, not only where it leads.
+    ``takeover_budget``: the largest share of
     robot-steps (counted from ``bind``, over all robots and episodes) in which the operator
     may be in control; past it, the robots that would take over wait (1: no limit).
     ``budget_order``: who gets the budget when it binds: ``rotate`` (the default: the first
@@ -152,6 +156,7 @@ class SimulatedOperatorConfig:
     ltp_when: str = "always"
     ltp_margin: float = 0.0
     ltp_sight: bool = False
+    ltp_rank: str = "goal"
     takeover_budget: float = 1.0
     budget_order: str = "rotate"
     lapse_probability: float = 0.0
@@ -178,6 +183,8 @@ class SimulatedOperatorConfig:
         if self.ltp_when not in ("always", "stalled", "alert"):
             raise ValueError(f"ltp_when must be 'always', 'stalled' or 'alert', got "
                              f"{self.ltp_when!r}")
+        if self.ltp_rank not in ("goal", "route"):
+            raise ValueError(f"ltp_rank must be 'goal' or 'route', got {self.ltp_rank!r}")
         if self.compensation not in ("none", "full"):
             raise ValueError(f"compensation must be 'none' or 'full', got {self.compensation!r}")
         if self.ltp_decision_every < 1:
@@ -501,6 +508,7 @@ class SimulatedOperator:
         shown = tensordict["ltp", "shown"].numpy()
         selected = tensordict["ltp", "selected"].double().numpy()
         engaged = tensordict["ltp", "engaged"].reshape(n).numpy()
+        here = tensordict["pose"][..., :2].reshape(n, 2).double().numpy()
         if cfg.ltp_sight:  # only points the robot can drive to straight, when there are any
             sight = shown & tensordict["ltp", "in_sight"].numpy()
             shown = np.where(sight.any(-1, keepdims=True), sight, shown)
@@ -523,9 +531,13 @@ class SimulatedOperator:
             field, origin, shape = (self._true_field(int(i)) if cfg.map == "true"
                                     else self._seen_field(int(i)))
             cost = np.array([field[self._cell(candidates[i, k], origin, shape)] for k in ok])
+            if cfg.ltp_rank == "route":  # plus the way there
+                cost = cost + np.linalg.norm(candidates[i, ok] - here[i], axis=-1)
             best = int(ok[int(np.argmin(cost))])
             if engaged[i] and cfg.ltp_margin > 0:  # the system's target is good enough?
                 current = field[self._cell(selected[i], origin, shape)]
+                if cfg.ltp_rank == "route":
+                    current = current + float(np.linalg.norm(selected[i] - here[i]))
                 if current <= cost.min() + cfg.ltp_margin:
                     continue
             if not engaged[i] or not np.allclose(candidates[i, best], selected[i]):
