@@ -508,7 +508,8 @@ class SimulatedOperator:
         shown = tensordict["ltp", "shown"].numpy()
         selected = tensordict["ltp", "selected"].double().numpy()
         engaged = tensordict["ltp", "engaged"].reshape(n).numpy()
-        here = tensordict["pose"][..., :2].reshape(n, 2).double().numpy()
+        here = (tensordict["pose"][..., :2].reshape(n, 2).double().numpy()
+                if cfg.ltp_rank == "route" else None)  # the robot (world frame, m)
         if cfg.ltp_sight:  # only points the robot can drive to straight, when there are any
             sight = shown & tensordict["ltp", "in_sight"].numpy()
             shown = np.where(sight.any(-1, keepdims=True), sight, shown)
