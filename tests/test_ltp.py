@@ -160,20 +160,22 @@ def test_goal_blocked_by_a_return_in_the_rectangle_towards_the_goal():
 
 @pytest.mark.parametrize("block_distance", [0.0, 1.5])
 def test_a_wall_on_the_way_to_the_goal_arms_the_ltps_with_block_distance(block_distance):
-    """A wall 1.2 m ahead across the line to the goal arms the LTPs at the first step with
-    block_distance 1.5 m, and they stay armed after the robot turns away from it until new
-    progress; without it nothing arms before the stall."""
+    """A wall 1.25 m ahead across the line to the goal arms the LTPs at the first step with
+    block_distance 1.5 m, and they stay armed after the robot has turned until the goal is
+    out of view (no longer blocked) until new progress; without it nothing arms before the
+    stall."""
     arena = make_arena(boxes=[(1.3, 0.0, 0.05, 1.5, 0.0)], half=6.0)  # wall x 1.25 .. 1.35
     config = LTPConfig(engage="stalled", stall_steps=50, block_distance=block_distance,
                        still_steps=0)
     env, _ = ltp_env(arena, (0.0, 0.0, 0.0), (4.0, 0.0), config=config)
     td = env.reset()
     armed = []
-    for _ in range(6):  # turns towards +y and drives a little: no progress to the goal
-        td["action"] = torch.tensor([[0.3, 1.0]])
+    for step in range(26):  # drives off towards +y, then turns in place: no progress
+        td["action"] = torch.tensor([[0.3, 1.0]] if step < 6 else [[0.0, 1.0]])
         td = env.step(td)["next"]
         armed.append(bool(td["ltp", "armed"][0]))
-    assert armed == [bool(block_distance)] * 6
+    assert float(td["pose"][0, 2]) > 1.9  # the goal (bearing < -1.9 rad) is out of view
+    assert armed == [bool(block_distance)] * 26
     with pytest.raises(ValueError, match="ltp.block_distance needs ltp.engage=stalled"):
         LTPConfig(engage="always", block_distance=1.0)
 

@@ -55,17 +55,25 @@ def rank_candidates(scores: torch.Tensor, valid: torch.Tensor, k: int = 10
     return index, ok
 
 
+def _goal_in_view(beam_angles: torch.Tensor, pose: torch.Tensor, goal_xy: torch.Tensor
+                  ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, float]:
+    """The goal's distance (m) and robot-frame bearing (rad) ``[N]``, whether it lies inside
+    the scan's field of view ``[N]``, and the beam spacing (rad)."""
+    delta = goal_xy - pose[:, :2]
+    distance = torch.linalg.vector_norm(delta, dim=-1)
+    bearing = wrap_angle(torch.atan2(delta[:, 1], delta[:, 0]) - pose[:, 2])
+    spacing = float(beam_angles[1] - beam_angles[0]) if beam_angles.numel() > 1 else math.pi
+    in_view = bearing.abs() <= float(beam_angles.abs().max()) + 0.5 * spacing
+    return distance, bearing, in_view, spacing
+
+
 def goal_in_sight(ranges: torch.Tensor, beam_angles: torch.Tensor, pose: torch.Tensor,
                   goal_xy: torch.Tensor, max_distance: float, corridor: float
                   ) -> torch.Tensor:
     """``[N]``: the goal is within ``max_distance`` (m), inside the scan's field of view and
     every beam of the corridor of half-width ``corridor`` (m) towards it reaches past it."""
-    delta = goal_xy - pose[:, :2]
-    distance = torch.linalg.vector_norm(delta, dim=-1)
-    bearing = wrap_angle(torch.atan2(delta[:, 1], delta[:, 0]) - pose[:, 2])
-    spacing = float(beam_angles[1] - beam_angles[0]) if beam_angles.numel() > 1 else math.pi
+    distance, bearing, in_view, spacing = _goal_in_view(beam_angles, pose, goal_xy)
     half = torch.asin((corridor / distance.clamp(min=1e-6)).clamp(max=1.0)) + 0.5 * spacing
-    in_view = bearing.abs() <= float(beam_angles.abs().max()) + 0.5 * spacing
     in_corridor = (beam_angles[None, :] - bearing[:, None]).abs() <= half[:, None]
     clear = torch.where(in_corridor, ranges >= distance[:, None], True).all(-1)
     return (distance <= max_distance) & in_view & clear
@@ -79,11 +87,7 @@ def goal_blocked(ranges: torch.Tensor, beam_angles: torch.Tensor, pose: torch.Te
     half-width ``corridor`` (m) that runs from the robot towards the goal for
     ``block_distance`` m or up to the goal if it is nearer: driving straight at the goal
     meets an obstacle that soon (world-frame ``pose`` [N, 3], ``goal_xy`` [N, 2])."""
-    delta = goal_xy - pose[:, :2]
-    distance = torch.linalg.vector_norm(delta, dim=-1)
-    bearing = wrap_angle(torch.atan2(delta[:, 1], delta[:, 0]) - pose[:, 2])
-    spacing = float(beam_angles[1] - beam_angles[0]) if beam_angles.numel() > 1 else math.pi
-    in_view = bearing.abs() <= float(beam_angles.abs().max()) + 0.5 * spacing
+    distance, bearing, in_view, _ = _goal_in_view(beam_angles, pose, goal_xy)
     off = beam_angles[None, :] - bearing[:, None]  # [N, B], beam angle off the goal's line
     ahead = ranges * torch.cos(off)
     side = ranges * torch.sin(off)
