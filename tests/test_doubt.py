@@ -95,3 +95,24 @@ def test_a_training_run_where_only_doubt_calls_the_operator(tmp_path):
     assert counters["human_steps"] > 0  # no bouts, no alerts answered: the doubt rule
     rows = list(csv.DictReader(open(tmp_path / "metrics.csv", newline="")))
     assert max(float(r["takeover_rate"]) for r in rows) > 0
+
+
+def test_the_operator_steps_in_when_the_robot_nears_an_obstacle():
+    cfg = SimulatedOperatorConfig(map="true", bout_probability=0.0, alert_response=0.0,
+                                  reaction_steps=0, command_noise=0.0, bout_steps=(3, 3),
+                                  danger_distance=0.7)
+    operator = SimulatedOperator(cfg, seed=0)
+    env = hmcdm_env(make_arena(half=6.0), operator, n=3)
+    td = env.reset()
+    a_m, w_m = torch.zeros(3, 2), torch.full((3, 1), 0.5)
+    ranges = torch.full_like(td["lidar", "ranges"], 5.0)
+    ranges[1, 40] = 0.69  # robot 1: one return just inside the danger distance
+    ranges[2, :] = 0.71   # robot 2: everything just outside it
+    td["lidar", "ranges"] = ranges
+    assert operator.command(td, a_m, w_m).active.tolist() == [False, True, False]
+    td["lidar", "ranges"] = torch.full_like(ranges, 5.0)  # clear again: the bout runs out
+    assert operator.command(td, a_m, w_m).active.tolist() == [False, True, False]
+    assert operator.command(td, a_m, w_m).active.tolist() == [False, True, False]
+    assert not operator.command(td, a_m, w_m).active.any()
+    with pytest.raises(ValueError, match="danger_distance"):
+        SimulatedOperatorConfig(danger_distance=-0.1)

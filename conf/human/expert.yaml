@@ -33,3 +33,4 @@ simulated:
   doubt_signal: disagreement  # disagreement (|Q1 - Q2|) | low_q (-min Q)
   doubt_window: 5000       # robot-steps of recent doubts
   doubt_warmup: 1000       # doubts seen before the rule may fire
+  danger_distance: 0.0     # m: > 0: also steps in when the nearest return is closer (0 = off)

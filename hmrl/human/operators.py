@@ -132,6 +132,9 @@ class SimulatedOperatorConfig:
     quantile of the last ``doubt_window`` robot-steps' doubts (a threshold that follows the
     critics as they learn, as Thrifty-DAgger sets its thresholds from recent data), once
     ``doubt_warmup`` doubts have been seen (0: off).
+    ``danger_distance`` > 0 (m): a bout also starts when the scan's nearest return is closer
+    than this: a person watching the robot head for a wall steps in (the takeover trigger of
+    HACO-style human-in-the-loop learning; 0: off).
     """
 
     map: str = "true"
@@ -165,6 +168,7 @@ class SimulatedOperatorConfig:
     doubt_signal: str = "disagreement"
     doubt_window: int = 5000
     doubt_warmup: int = 1000
+    danger_distance: float = 0.0
 
     def __post_init__(self) -> None:
         if self.budget_order not in ("index", "rotate"):
@@ -202,6 +206,8 @@ class SimulatedOperatorConfig:
                 raise ValueError(f"{name} must be in [0, 1]")
         if self.reaction_steps < 0 or self.resolution <= 0 or self.lookahead <= 0:
             raise ValueError("reaction_steps >= 0, resolution > 0 and lookahead > 0 required")
+        if self.danger_distance < 0:
+            raise ValueError(f"danger_distance must be >= 0 m (0: off), got {self.danger_distance}")
         if self.safety_distance < 0 or (self.safety_distance > 0
                                         and not 0 < self.stop_distance < self.safety_distance):
             raise ValueError("safety_distance >= 0, and 0 < stop_distance < safety_distance "
@@ -414,7 +420,8 @@ class SimulatedOperator:
         else:
             start = (self._bout == 0) & ((self.rng.random(n) < cfg.bout_probability)
                                          | (alert & (self.rng.random(n) < cfg.alert_response))
-                                         | self._doubted(tensordict, n))
+                                         | self._doubted(tensordict, n)
+                                         | (ranges.min(axis=1) < cfg.danger_distance))
             self._bout[start] = cfg.reaction_steps + self.rng.integers(
                 cfg.bout_steps[0], cfg.bout_steps[1] + 1, int(start.sum()))
             self._elapsed[start] = 0
