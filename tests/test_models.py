@@ -1,3 +1,5 @@
+import dataclasses
+
 import pytest
 import torch
 from tensordict import TensorDict
@@ -230,3 +232,25 @@ def test_human_imitation_loss_by_hand_and_in_the_actor_loss():
     assert error() < 0.5 * before
     with pytest.raises(ValueError, match="imitation_weight"):
         AlgoConfig(imitation_weight=float("nan"))
+
+
+def test_the_imitation_weight_anneals_with_env_frames_and_the_learner_applies_it():
+    algo = AlgoConfig(imitation_weight=2.5, imitation_weight_end=0.5, imitation_anneal_frames=1000)
+    assert [algo.imitation_weight_at(f) for f in (0, 250, 1000, 5000)] == [2.5, 2.0, 0.5, 0.5]
+    assert AlgoConfig(imitation_weight=0.4).imitation_weight_at(10**6) == 0.4  # constant
+    for bad in (dict(imitation_weight=0.0, imitation_weight_end=0.1, imitation_anneal_frames=10),
+                dict(imitation_weight=1.0, imitation_weight_end=0.1),
+                dict(imitation_weight=1.0, imitation_weight_end=-0.1, imitation_anneal_frames=10)):
+        with pytest.raises(ValueError, match="imitation_weight_end"):
+            AlgoConfig(**bad)
+    from hmrl.training.learner import Learner
+
+    learner = Learner(SPEC, 24, ModelConfig((16, 16), (16, 16)),
+                      dataclasses.replace(algo, batch_size=4, init_random_frames=0))
+    b = batch(8, seed=1)
+    b["human"] = TensorDict({"action": torch.zeros(8, 2), "active": torch.ones(8, 1, dtype=bool)},
+                            [8])
+    learner.observe(b)
+    learner.frames = 500  # as if 500 frames had been observed
+    learner.update()
+    assert learner.td3.loss.imitation_weight == pytest.approx(1.5)

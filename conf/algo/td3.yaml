@@ -25,3 +25,5 @@ proxy_value: 1.0           # pvp only: Q(s, a_h) -> +1, Q(s, a_m) -> -1 on takeo
 human_batch_share: 0.5     # pvp only: share of each batch from the human buffer
 preactivation_penalty: 0.0 # > 0: + that x mean(pre-tanh actor output ^ 2) in the actor loss
 imitation_weight: 0.0      # > 0: + that x mean|Q| x mean((a - a_h)^2) on human rows (TD3+BC; 0.4 = alpha 2.5)
+imitation_weight_end: null # a number: the weight goes linearly to it over imitation_anneal_frames (null: constant)
+imitation_anneal_frames: 0

@@ -52,6 +52,10 @@ class AlgoConfig:
     behaviour cloning of a_h on the batch's human rows to the actor loss, scaled to |Q| as
     in TD3+BC (:func:`~hmrl.training.td3.human_imitation_loss`; 0.4 = TD3+BC's alpha 2.5).
     0: off (the paper's H-MCDM learns from the fused actions through Q alone).
+    ``imitation_weight_end`` (None: constant): the weight goes linearly from
+    ``imitation_weight`` to this over the first ``imitation_anneal_frames`` env frames and
+    stays there (:meth:`imitation_weight_at`; trust the human while the critic knows little,
+    as DAPG decays its demonstration term).
     """
 
     gamma: float = 0.99
@@ -80,6 +84,8 @@ class AlgoConfig:
     human_batch_share: float = 0.5
     preactivation_penalty: float = 0.0
     imitation_weight: float = 0.0
+    imitation_weight_end: float | None = None
+    imitation_anneal_frames: int = 0
 
     def __post_init__(self) -> None:
         if self.objective not in ("td3", "pvp"):
@@ -88,6 +94,14 @@ class AlgoConfig:
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
                 raise ValueError(f"algo.{name} must be a finite number >= 0, got {value}")
+        if self.imitation_weight_end is not None:
+            end = self.imitation_weight_end
+            if not (math.isfinite(end) and end >= 0 and self.imitation_weight > 0
+                    and self.imitation_anneal_frames > 0):
+                raise ValueError(
+                    "algo.imitation_weight_end anneals the imitation term: it needs "
+                    "imitation_weight > 0, imitation_anneal_frames > 0 and an end >= 0, got "
+                    f"{self.imitation_weight} -> {end} over {self.imitation_anneal_frames} frames")
         if not 0 < self.human_batch_share < 1:
             raise ValueError(f"algo.human_batch_share must be in (0, 1), "
                              f"got {self.human_batch_share}")
@@ -106,6 +120,15 @@ class AlgoConfig:
                              f"got {self.buffer_storage!r}")
         if self.init_random_frames < 0 or self.sigma_end < 0 or self.sigma_init < 0:
             raise ValueError("algo.init_random_frames, sigma_init and sigma_end must be >= 0")
+
+    def imitation_weight_at(self, frames: int) -> float:
+        """The imitation term's weight after ``frames`` env frames (constant unless
+        ``imitation_weight_end`` is set: then linear to it over ``imitation_anneal_frames``)."""
+        if self.imitation_weight_end is None:
+            return self.imitation_weight
+        progress = min(1.0, max(0, frames) / self.imitation_anneal_frames)
+        return self.imitation_weight + progress * (self.imitation_weight_end
+                                                   - self.imitation_weight)
 
 
 @dataclass(frozen=True)

@@ -102,6 +102,7 @@ class Learner:
         ``actor_freeze_frames`` have passed)."""
         if not claimed:
             self.claim()
+        self.td3.loss.imitation_weight = self.algo.imitation_weight_at(self.frames)
         return td3_update(self.td3, self.sample(), self.algo.policy_delay,
                           update_actor=self.frames >= self.actor_freeze_frames)
 
