@@ -421,7 +421,7 @@ class SimulatedOperator:
             start = (self._bout == 0) & ((self.rng.random(n) < cfg.bout_probability)
                                          | (alert & (self.rng.random(n) < cfg.alert_response))
                                          | self._doubted(tensordict, n)
-                                         | (ranges.min(axis=1) < cfg.danger_distance))
+                                         | self._endangered(ranges))
             self._bout[start] = cfg.reaction_steps + self.rng.integers(
                 cfg.bout_steps[0], cfg.bout_steps[1] + 1, int(start.sum()))
             self._elapsed[start] = 0
@@ -482,6 +482,13 @@ class SimulatedOperator:
         if cfg.ltp_guidance and ("ltp", "candidates") in tensordict.keys(True):
             choice = self._choose_ltp(tensordict)
         return OperatorCommand(action, torch.from_numpy(active), choice)
+
+    def _endangered(self, ranges: np.ndarray) -> np.ndarray:
+        """Robots whose nearest return ``ranges`` ``[N, B]`` (m) is closer than
+        ``danger_distance`` (none when the rule is off)."""
+        if self.config.danger_distance <= 0:
+            return np.zeros(len(ranges), dtype=bool)
+        return ranges.min(axis=1) < self.config.danger_distance
 
     def _doubted(self, tensordict, n: int) -> np.ndarray:
         """Robots whose policy doubt exceeds the ``doubt_quantile`` of the recent doubts
