@@ -34,3 +34,11 @@ simulated:
   doubt_window: 5000       # robot-steps of recent doubts
   doubt_warmup: 1000       # doubts seen before the rule may fire
   danger_distance: 0.0     # m: > 0: also steps in when the nearest return is closer (0 = off)
+  pursuit: chord           # chord: pure pursuit lookahead m down the plan | sight: the farthest plan point in clear sight, speed capped for the turn
+  pursuit_clearance: 0.4   # m: the clearance a sight shortcut keeps (capped by the plan's own)
+  map_update: hits         # sensor map: hits (every return an obstacle for good) | occupancy (returns +1, cells passed through -1)
+  carve_range: 5.0         # m: occupancy: cells passed through are counted up to this far from the robot
+  join_distance: 0.0       # m: > 0: neighbouring returns closer than this are one surface (cells between marked)
+  slow_clearance: 0.0      # m: > 0 (sight): slower below this clearance, a quarter speed at inflation
+  carve_margin: 0.0        # m: occupancy: a beam counts the cells it passed only up to this short of its return
+  squeeze_inflation: 0.0   # m: > 0: replan at this smaller inflation when no way is left at inflation

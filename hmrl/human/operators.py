@@ -135,6 +135,31 @@ class SimulatedOperatorConfig:
     ``danger_distance`` > 0 (m): a bout also starts when the scan's nearest return is closer
     than this: a person watching the robot head for a wall steps in (the takeover trigger of
     HACO-style human-in-the-loop learning; 0: off).
+    ``pursuit``: how the plan is followed. ``chord`` (pure pursuit of the point ``lookahead``
+    metres down the plan, at ``cruise_speed``: cuts corners, e.g. a door jamb after a turn
+    out of a corridor) or ``sight`` (the farthest point of the plan within ``lookahead``
+    whose straight line from the robot keeps the clearance the plan itself keeps up to it,
+    capped at ``pursuit_clearance`` m, on the operator's map; the speed capped so that the
+    pursuit arc needs at most ``w_max``: a driver who lines up before a door and slows for
+    tight turns). ``slow_clearance`` > 0 (m, ``sight`` only): below this clearance of the
+    robot's cell on the map the speed falls linearly, to a quarter at ``inflation``: a
+    driver who creeps through a doorway, where the reaction delay's drift costs most
+    (0: off).
+    ``squeeze_inflation`` > 0 (m): when no cell within 1 m of the robot has a way to the
+    goal at ``inflation`` (a door that looks too narrow on a noisy map), plan again at this
+    smaller inflation instead of heading straight for the goal (0: off).
+    ``map_update`` (``map: sensor``): ``hits`` (every return marks its cell an obstacle for
+    good: with the lidar's range noise a wall grows by up to the noise clip towards where it
+    was seen from, and a 0.9 m door closes at an inflation above 0.3 m) or ``occupancy``
+    (an occupancy grid: each return counts +1 for its cell, each cell a beam passes
+    through within ``carve_range`` m of the robot and more than ``carve_margin`` m short
+    of its return -1, the evidence held to +-5, and a cell is
+    an obstacle while its evidence is positive: what mapping tools such as gmapping show a
+    person in RViz; noisy short returns in front of a wall are carved away by the longer
+    ones). ``join_distance`` > 0 (m): neighbouring returns closer than this are one surface,
+    and the cells between them are marked too (a wall seen at a grazing angle is a line,
+    not a dotted one with holes a plan slips through); keep it below twice the collision
+    range, so that only openings the robot cannot pass are closed (0: off).
     """
 
     map: str = "true"
@@ -169,8 +194,33 @@ class SimulatedOperatorConfig:
     doubt_window: int = 5000
     doubt_warmup: int = 1000
     danger_distance: float = 0.0
+    pursuit: str = "chord"
+    pursuit_clearance: float = 0.4
+    map_update: str = "hits"
+    carve_range: float = 5.0
+    carve_margin: float = 0.0
+    join_distance: float = 0.0
+    slow_clearance: float = 0.0
+    squeeze_inflation: float = 0.0
 
     def __post_init__(self) -> None:
+        if self.pursuit not in ("chord", "sight"):
+            raise ValueError(f"pursuit must be chord or sight, got {self.pursuit!r}")
+        if self.map_update not in ("hits", "occupancy"):
+            raise ValueError(f"map_update must be hits or occupancy, got {self.map_update!r}")
+        if not 0 <= self.squeeze_inflation < self.inflation:
+            raise ValueError("squeeze_inflation must be in [0, inflation) (0: off), got "
+                             f"{self.squeeze_inflation}")
+        if self.slow_clearance < 0:
+            raise ValueError(f"slow_clearance must be >= 0 m (0: off), got {self.slow_clearance}")
+        if self.join_distance < 0:
+            raise ValueError(f"join_distance must be >= 0 m (0: off), got {self.join_distance}")
+        if self.carve_margin < 0:
+            raise ValueError(f"carve_margin must be >= 0 m, got {self.carve_margin}")
+        if self.carve_range <= 0:
+            raise ValueError(f"carve_range must be > 0 m, got {self.carve_range}")
+        if self.pursuit_clearance <= 0:
+            raise ValueError(f"pursuit_clearance must be > 0 m, got {self.pursuit_clearance}")
         if self.budget_order not in ("index", "rotate"):
             raise ValueError(f"budget_order must be index or rotate, got {self.budget_order!r}")
         if not 0.0 <= self.doubt_quantile < 1.0:
@@ -241,7 +291,9 @@ class SimulatedOperator:
         self._fields: list[np.ndarray | None] = [None] * n
         self._true_fields: list[np.ndarray | None] = [None] * n  # LTP guidance
         self._grids: list[tuple[np.ndarray, tuple[float, float]] | None] = [None] * n
-        self._hits: list[np.ndarray | None] = [None] * n  # raw lidar hits (sensor map)
+        self._clearances: list[np.ndarray | None] = [None] * n  # m, of the plan's map
+        self._hits: list[np.ndarray | None] = [None] * n  # obstacle cells (sensor map)
+        self._evidence: list[np.ndarray | None] = [None] * n  # occupancy evidence (sensor map)
         self._bout = np.zeros(n, dtype=np.int64)  # steps left in the current bout
         self._elapsed = np.zeros(n, dtype=np.int64)  # steps since the bout started
         self._queue = np.zeros((n, self.config.reaction_steps + 1, 2))
@@ -266,7 +318,8 @@ class SimulatedOperator:
         self._queue[robots] = 0.0
         self._lapse[robots] = 0
 
-    _STATE = ("_fields", "_true_fields", "_grids", "_hits", "_bout", "_elapsed", "_queue",
+    _STATE = ("_fields", "_true_fields", "_grids", "_clearances", "_hits", "_evidence",
+              "_bout", "_elapsed", "_queue",
               "_since_plan", "_stale", "_budget", "_doubts", "_doubts_seen", "_lapse", "_held")
 
     def state_dict(self) -> dict:
@@ -299,8 +352,11 @@ class SimulatedOperator:
             return np.minimum(clearance, up_to), origin
         xmin, ymin, xmax, ymax = self.env.scenarios[i].arena.bounds
         if fresh or self._hits[i] is None:  # nothing seen yet: all free
-            self._hits[i] = np.zeros((int(math.ceil((ymax - ymin) / cfg.resolution)),
-                                      int(math.ceil((xmax - xmin) / cfg.resolution))), bool)
+            shape = (int(math.ceil((ymax - ymin) / cfg.resolution)),
+                     int(math.ceil((xmax - xmin) / cfg.resolution)))
+            self._hits[i] = np.zeros(shape, bool)
+            if cfg.map_update == "occupancy":
+                self._evidence[i] = np.zeros(shape, np.float32)
         return obstacle_distance(self._hits[i], cfg.resolution, up_to), (xmin, ymin)
 
     def _true_clearance(self, i: int) -> tuple[np.ndarray, tuple[float, float]]:
@@ -313,43 +369,113 @@ class SimulatedOperator:
         xs = xmin + (np.arange(int(math.ceil((xmax - xmin) / res))) + 0.5) * res
         return arena.clearance(np.stack(np.meshgrid(xs, ys), axis=-1)), (xmin, ymin)
 
-    def _plan(self, i: int, fresh: bool = False) -> None:
+    def _plan(self, i: int, fresh: bool = False, pose: np.ndarray | None = None) -> None:
         cfg = self.config
         clearance, origin = self._clearance_of(i, fresh)
-        free = clearance > cfg.inflation
-        self._grids[i] = (free, origin)
-        cost = None
-        if cfg.clearance_cost > 0 and cfg.comfort_distance > cfg.inflation:
-            closeness = np.clip((cfg.comfort_distance - clearance)
-                                / (cfg.comfort_distance - cfg.inflation), 0.0, 1.0)
-            cost = 1.0 + cfg.clearance_cost * closeness
-        goal = np.asarray(self.env.scenarios[i].goal)
-        cell = self._cell(goal, origin, free.shape)
-        self._fields[i] = cost_to_go(free, cell, cfg.resolution, cost)
+        self._fields[i] = self._field(i, clearance, origin, cfg.inflation)
+        if cfg.squeeze_inflation > 0 and pose is not None:
+            field = self._fields[i]
+            r, c = self._cell(pose[:2], origin, field.shape)
+            k = int(math.ceil(1.0 / cfg.resolution))
+            if not np.isfinite(field[_nearest_finite(field, r, c, k)]):  # no way at all
+                self._fields[i] = self._field(i, clearance, origin, cfg.squeeze_inflation)
+        self._clearances[i] = clearance
         self._since_plan[i] = 0
         self._stale[i] = False
+
+    def _field(self, i: int, clearance: np.ndarray, origin, inflation: float) -> np.ndarray:
+        """Cost-to-go (m, clearance-weighted) to robot i's goal through the cells farther
+        than ``inflation`` from obstacles; sets the free grid used by the pursuit."""
+        cfg = self.config
+        free = clearance > inflation
+        self._grids[i] = (free, origin)
+        cost = None
+        if cfg.clearance_cost > 0 and cfg.comfort_distance > inflation:
+            closeness = np.clip((cfg.comfort_distance - clearance)
+                                / (cfg.comfort_distance - inflation), 0.0, 1.0)
+            cost = 1.0 + cfg.clearance_cost * closeness
+        goal = self._cell(np.asarray(self.env.scenarios[i].goal), origin, free.shape)
+        return cost_to_go(free, goal, cfg.resolution, cost)
 
     def _cell(self, xy, origin, shape) -> tuple[int, int]:
         r = int((xy[1] - origin[1]) / self.config.resolution)
         c = int((xy[0] - origin[0]) / self.config.resolution)
         return min(max(r, 0), shape[0] - 1), min(max(c, 0), shape[1] - 1)
 
+    def _returns(self, pose: np.ndarray, ranges: np.ndarray, hit: np.ndarray) -> np.ndarray:
+        """World points ``[M, 2]`` of this scan's returns, and with ``join_distance`` the
+        points every half cell between neighbouring returns closer than it."""
+        angles = pose[2] + self._beam_angles[hit]
+        points = pose[:2] + ranges[hit, None] * np.stack((np.cos(angles), np.sin(angles)), -1)
+        join = self.config.join_distance
+        if join <= 0 or len(points) < 2:
+            return points
+        a, b = points[:-1], points[1:]
+        near = (np.flatnonzero(hit)[1:] - np.flatnonzero(hit)[:-1] == 1) \
+            & (np.hypot(*(b - a).T) < join)
+        if not near.any():
+            return points
+        t = np.arange(1, int(math.ceil(join / (0.5 * self.config.resolution))))[None, :, None] \
+            * (0.5 * self.config.resolution)
+        a, b = a[near], b[near]
+        length = np.hypot(*(b - a).T)[:, None, None]
+        between = a[:, None] + np.minimum(t, length) / np.maximum(length, 1e-9) * (b - a)[:, None]
+        return np.concatenate((points, between.reshape(-1, 2)))
+
     def _reveal(self, i: int, pose: np.ndarray, ranges: np.ndarray) -> bool:
-        """Record lidar hits in the sensor map; True if a cell not seen before was hit."""
+        """Record the scan in the sensor map; True if an obstacle cell appeared (or, for the
+        occupancy grid, disappeared)."""
+        if self.config.map_update == "occupancy":
+            return self._reveal_occupancy(i, pose, ranges)
         hits = self._hits[i]
         _, origin = self._grids[i]
         hit = ranges < self.env.config.lidar.max_range - 1e-3
         if not hit.any():
             return False
-        angles = pose[2] + self._beam_angles[hit]
-        x = pose[0] + ranges[hit] * np.cos(angles)
-        y = pose[1] + ranges[hit] * np.sin(angles)
+        if self.config.join_distance > 0:
+            x, y = self._returns(pose, ranges, hit).T
+        else:
+            angles = pose[2] + self._beam_angles[hit]
+            x = pose[0] + ranges[hit] * np.cos(angles)
+            y = pose[1] + ranges[hit] * np.sin(angles)
         res = self.config.resolution
         rows = np.clip(((y - origin[1]) / res).astype(int), 0, hits.shape[0] - 1)
         cols = np.clip(((x - origin[0]) / res).astype(int), 0, hits.shape[1] - 1)
         new = not hits[rows, cols].all()
         hits[rows, cols] = True
         return new
+
+    def _reveal_occupancy(self, i: int, pose: np.ndarray, ranges: np.ndarray) -> bool:
+        """The occupancy-grid update of ``map_update: occupancy`` (one scan, world frame)."""
+        cfg = self.config
+        hits, evidence = self._hits[i], self._evidence[i]
+        _, origin = self._grids[i]
+        res, max_range = cfg.resolution, self.env.config.lidar.max_range
+        hit = ranges < max_range - 1e-3
+        angles = pose[2] + self._beam_angles
+        cos, sin = np.cos(angles), np.sin(angles)
+        # cells passed through: one sample per cell length along each beam, short of the return
+        along = np.arange(0.5 * res, cfg.carve_range, res)
+        reach = np.where(hit, ranges - cfg.carve_margin, max_range)
+        beam, k = np.nonzero(along[None, :] < reach[:, None])
+        rows = np.floor((pose[1] + along[k] * sin[beam] - origin[1]) / res).astype(np.int64)
+        cols = np.floor((pose[0] + along[k] * cos[beam] - origin[0]) / res).astype(np.int64)
+        inside = (rows >= 0) & (rows < hits.shape[0]) & (cols >= 0) & (cols < hits.shape[1])
+        passed = rows[inside] * hits.shape[1] + cols[inside]
+        x, y = self._returns(pose, ranges, hit).T
+        rows = np.clip(((y - origin[1]) / res).astype(int), 0, hits.shape[0] - 1)
+        cols = np.clip(((x - origin[0]) / res).astype(int), 0, hits.shape[1] - 1)
+        returned = rows * hits.shape[1] + cols
+        flat = evidence.reshape(-1)
+        touched = np.unique(np.concatenate((passed, returned)))
+        np.subtract.at(flat, passed, 1.0)
+        np.add.at(flat, returned, 1.0)
+        flat[touched] = np.clip(flat[touched], -5.0, 5.0)
+        occupied = flat[touched] > 0
+        cells = hits.reshape(-1)
+        changed = bool((cells[touched] != occupied).any())
+        cells[touched] = occupied
+        return changed
 
     def target_velocity(self, i: int, pose: np.ndarray,
                         ranges: np.ndarray | None = None) -> np.ndarray:
@@ -380,12 +506,13 @@ class SimulatedOperator:
     def _pursuit(self, i: int, pose: np.ndarray) -> tuple[float, float]:
         cfg = self.config
         field, (free, origin) = self._fields[i], self._grids[i]
-        r, c = self._cell(pose[:2], origin, free.shape)
+        here = self._cell(pose[:2], origin, free.shape)
+        r, c = here
         if not np.isfinite(field[r, c]):
             # inside an inflated obstacle: head for the best free cell close by first
             r, c = _nearest_finite(field, r, c, int(math.ceil(1.0 / cfg.resolution)))
-        n = max(1, int(cfg.lookahead / cfg.resolution))
-        for _ in range(n):  # walk downhill to the look-ahead point
+        path = [(r, c)]
+        for _ in range(max(1, int(cfg.lookahead / cfg.resolution))):  # downhill
             best = (field[r, c], r, c)
             for dr in (-1, 0, 1):
                 for dc in (-1, 0, 1):
@@ -396,15 +523,52 @@ class SimulatedOperator:
             if best[1:] == (r, c):
                 break
             r, c = best[1:]
+            path.append((r, c))
+        if cfg.pursuit == "sight" and len(path) > 1:
+            r, c = self._in_sight(i, pose, path)
         target = (origin[0] + (c + 0.5) * cfg.resolution, origin[1] + (r + 0.5) * cfg.resolution)
-        if not np.isfinite(field[r, c]) or (
-                (r, c) == self._cell(pose[:2], origin, free.shape) and field[r, c] == 0):
+        if not np.isfinite(field[r, c]) or ((r, c) == here and field[r, c] == 0):
             target = tuple(np.asarray(self.env.scenarios[i].goal))  # at the goal, or lost
-        alpha = float(wrap_angle(math.atan2(target[1] - pose[1], target[0] - pose[0]) - pose[2]))
+        dx, dy = target[0] - pose[0], target[1] - pose[1]
+        alpha = float(wrap_angle(math.atan2(dy, dx) - pose[2]))
+        w_max = self.env.config.robot.w_max
         if abs(alpha) > math.pi / 3:
-            return 0.0, math.copysign(self.env.config.robot.w_max, alpha)
+            return 0.0, math.copysign(w_max, alpha)
         v = cfg.cruise_speed * max(0.3, math.cos(alpha))
-        return v, 2.0 * v * math.sin(alpha) / cfg.lookahead
+        if cfg.pursuit == "chord":
+            return v, 2.0 * v * math.sin(alpha) / cfg.lookahead
+        # pure pursuit to the chosen point: curvature 2 sin(alpha) / distance, at a speed
+        # whose turn rate stays within w_max
+        distance = max(math.hypot(dx, dy), cfg.resolution)
+        if cfg.slow_clearance > cfg.inflation:
+            room = self._clearances[i][here] - cfg.inflation
+            v *= min(1.0, max(0.25, room / (cfg.slow_clearance - cfg.inflation)))
+        curvature = 2.0 * math.sin(alpha) / distance
+        if abs(curvature) > 1e-9:
+            v = min(v, w_max / abs(curvature))
+        return v, v * curvature
+
+    def _in_sight(self, i: int, pose: np.ndarray, path: list[tuple[int, int]]
+                  ) -> tuple[int, int]:
+        """The farthest cell of ``path`` (grid cells from the robot's, downhill) whose
+        straight line from the robot keeps at least the smaller of ``pursuit_clearance`` and
+        the plan's own clearance up to it (the clearance grid of the last plan, m); the
+        path's second cell when none does."""
+        cfg = self.config
+        clearance, (_, origin), res = self._clearances[i], self._grids[i], cfg.resolution
+        cells = np.asarray(path)
+        floor = np.minimum.accumulate(clearance[cells[:, 0], cells[:, 1]])
+        ends = np.stack((origin[0] + (cells[:, 1] + 0.5) * res,
+                         origin[1] + (cells[:, 0] + 0.5) * res), axis=-1)
+        for k in range(len(path) - 1, 1, -1):
+            steps = max(2, int(math.ceil(np.hypot(*(ends[k] - pose[:2])) / (0.5 * res))) + 1)
+            t = np.linspace(0.0, 1.0, steps)[:, None]
+            xy = pose[:2] + t * (ends[k] - pose[:2])
+            rows = np.clip(((xy[:, 1] - origin[1]) / res).astype(int), 0, clearance.shape[0] - 1)
+            cols = np.clip(((xy[:, 0] - origin[0]) / res).astype(int), 0, clearance.shape[1] - 1)
+            if clearance[rows, cols].min() >= min(cfg.pursuit_clearance, floor[k]):
+                return path[k]
+        return path[1]
 
     # ---------------------------------------------------------------- the step
     def command(self, tensordict, machine_action, w_m) -> OperatorCommand:
@@ -435,7 +599,7 @@ class SimulatedOperator:
                 self._stale[i] |= self._reveal(i, pose[i], ranges[i])
             if engaged[i] and (self._fields[i] is None or (
                     self._stale[i] and self._since_plan[i] >= cfg.replan_every)):
-                self._plan(i)
+                self._plan(i, pose=pose[i])
         # reaction delay: what is executed now was decided reaction_steps ago
         self._queue[:, :-1] = self._queue[:, 1:]
         self._queue[:, -1] = 0.0
