@@ -467,10 +467,10 @@ class SimulatedOperator:
         cols = np.clip(((x - origin[0]) / res).astype(int), 0, hits.shape[1] - 1)
         returned = rows * hits.shape[1] + cols
         flat = evidence.reshape(-1)
-        touched = np.unique(np.concatenate((passed, returned)))
-        np.subtract.at(flat, passed, 1.0)
-        np.add.at(flat, returned, 1.0)
-        flat[touched] = np.clip(flat[touched], -5.0, 5.0)
+        delta = (np.bincount(returned, minlength=flat.size)
+                 - np.bincount(passed, minlength=flat.size))
+        touched = np.flatnonzero(delta)
+        flat[touched] = np.clip(flat[touched] + delta[touched], -5.0, 5.0)
         occupied = flat[touched] > 0
         cells = hits.reshape(-1)
         changed = bool((cells[touched] != occupied).any())
