@@ -238,6 +238,11 @@ def test_the_imitation_weight_anneals_with_env_frames_and_the_learner_applies_it
     algo = AlgoConfig(imitation_weight=2.5, imitation_weight_end=0.5, imitation_anneal_frames=1000)
     assert [algo.imitation_weight_at(f) for f in (0, 250, 1000, 5000)] == [2.5, 2.0, 0.5, 0.5]
     assert AlgoConfig(imitation_weight=0.4).imitation_weight_at(10**6) == 0.4  # constant
+    late = dataclasses.replace(algo, imitation_anneal_start=3000)  # held, then the same slope
+    assert [late.imitation_weight_at(f) for f in (0, 3000, 3250, 4000, 9000)] == [
+        2.5, 2.5, 2.0, 0.5, 0.5]
+    with pytest.raises(ValueError, match="imitation_anneal_start"):
+        dataclasses.replace(algo, imitation_anneal_start=-1)
     for bad in (dict(imitation_weight=0.0, imitation_weight_end=0.1, imitation_anneal_frames=10),
                 dict(imitation_weight=1.0, imitation_weight_end=0.1),
                 dict(imitation_weight=1.0, imitation_weight_end=-0.1, imitation_anneal_frames=10)):

@@ -27,3 +27,4 @@ preactivation_penalty: 0.0 # > 0: + that x mean(pre-tanh actor output ^ 2) in th
 imitation_weight: 0.0      # > 0: + that x mean|Q| x mean((a - a_h)^2) on human rows (TD3+BC; 0.4 = alpha 2.5)
 imitation_weight_end: null # a number: the weight goes linearly to it over imitation_anneal_frames (null: constant)
 imitation_anneal_frames: 0
+imitation_anneal_start: 0  # env frames the weight is held before the anneal begins

@@ -53,9 +53,10 @@ class AlgoConfig:
     in TD3+BC (:func:`~hmrl.training.td3.human_imitation_loss`; 0.4 = TD3+BC's alpha 2.5).
     0: off (the paper's H-MCDM learns from the fused actions through Q alone).
     ``imitation_weight_end`` (None: constant): the weight goes linearly from
-    ``imitation_weight`` to this over the first ``imitation_anneal_frames`` env frames and
-    stays there (:meth:`imitation_weight_at`; trust the human while the critic knows little,
-    as DAPG decays its demonstration term).
+    ``imitation_weight`` to this over ``imitation_anneal_frames`` env frames from
+    ``imitation_anneal_start`` (held until then) and stays there
+    (:meth:`imitation_weight_at`; trust the human while the critic knows little, as DAPG
+    decays its demonstration term).
     """
 
     gamma: float = 0.99
@@ -86,6 +87,7 @@ class AlgoConfig:
     imitation_weight: float = 0.0
     imitation_weight_end: float | None = None
     imitation_anneal_frames: int = 0
+    imitation_anneal_start: int = 0
 
     def __post_init__(self) -> None:
         if self.objective not in ("td3", "pvp"):
@@ -94,6 +96,9 @@ class AlgoConfig:
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
                 raise ValueError(f"algo.{name} must be a finite number >= 0, got {value}")
+        if self.imitation_anneal_start < 0:
+            raise ValueError("algo.imitation_anneal_start must be >= 0 env frames, got "
+                             f"{self.imitation_anneal_start}")
         if self.imitation_weight_end is not None:
             end = self.imitation_weight_end
             if not (math.isfinite(end) and end >= 0 and self.imitation_weight > 0
@@ -123,10 +128,12 @@ class AlgoConfig:
 
     def imitation_weight_at(self, frames: int) -> float:
         """The imitation term's weight after ``frames`` env frames (constant unless
-        ``imitation_weight_end`` is set: then linear to it over ``imitation_anneal_frames``)."""
+        ``imitation_weight_end`` is set: then linear to it over ``imitation_anneal_frames``
+        from ``imitation_anneal_start``)."""
         if self.imitation_weight_end is None:
             return self.imitation_weight
-        progress = min(1.0, max(0, frames) / self.imitation_anneal_frames)
+        progress = min(1.0, max(0, frames - self.imitation_anneal_start)
+                       / self.imitation_anneal_frames)
         return self.imitation_weight + progress * (self.imitation_weight_end
                                                    - self.imitation_weight)
 
