@@ -150,7 +150,7 @@ class SimulatedOperatorConfig:
     smaller inflation instead of heading straight for the goal (0: off).
     ``map_update`` (``map: sensor``): ``hits`` (every return marks its cell an obstacle for
     good: with the lidar's range noise a wall grows by up to the noise clip towards where it
-    was seen from, and a 0.9 m door closes at an inflation above 0.3 m) or ``occupancy``
+    was seen from, and narrow doors close on the map at larger inflations) or ``occupancy``
     (an occupancy grid: each return counts +1 for its cell, each cell a beam passes
     through within ``carve_range`` m of the robot and more than ``carve_margin`` m short
     of its return -1, the evidence held to +-5, and a cell is
@@ -597,7 +597,7 @@ class SimulatedOperator:
                 # newly seen obstacles make the plan stale; replan at most every few steps
                 self._since_plan[i] += 1
                 self._stale[i] |= self._reveal(i, pose[i], ranges[i])
-            if engaged[i] and (self._fields[i] is None or (
+            if engaged[i] and (self._fields[i] is None or self._clearances[i] is None or (
                     self._stale[i] and self._since_plan[i] >= cfg.replan_every)):
                 self._plan(i, pose=pose[i])
         # reaction delay: what is executed now was decided reaction_steps ago
