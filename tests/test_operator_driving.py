@@ -55,9 +55,9 @@ def test_expert_v2_passes_a_09_m_door_and_an_office_corridor(tmp_path, layout):
         assert out["outcome"] == "success", (layout, seed, out["outcome"], out["steps"])
         # it went through the door(s), not round: the path crosses the wall line in the door
         xy = out["poses"][:, :2]
-        if layout == "door":
+        if layout == "door":  # through the middle: within 0.2 m of the door's centre line
             crossing = xy[np.argmin(np.abs(xy[:, 0]))]
-            assert 0.8 + 0.35 < crossing[1] + 0.1 and crossing[1] < 1.7 - 0.35 + 0.1
+            assert abs(crossing[1] - 1.25) < 0.2, crossing
 
 
 def _stub_env(bounds=(-5.0, -5.0, 5.0, 5.0), beams: int = 181):
@@ -133,3 +133,38 @@ def test_new_driving_options_are_validated():
         SimulatedOperatorConfig(inflation=0.3, squeeze_inflation=0.3)
     with pytest.raises(ValueError, match="carve_margin"):
         SimulatedOperatorConfig(carve_margin=-0.1)
+
+
+def test_sight_pursuit_takes_the_farthest_plan_point_it_can_reach_clear_of_a_corner():
+    from hmrl.planning import obstacle_distance
+
+    op = _operator(pursuit="sight", pursuit_clearance=0.4)
+    res = 0.1
+    occupied = np.zeros((100, 100), bool)  # world [-5, 5]^2; a block at x >= 0.5, y <= 0.5
+    occupied[:55, 55:] = True
+    clearance = obstacle_distance(occupied, res, 1.0)
+    op._clearances[0], op._grids[0] = clearance, (clearance > 0.35, (-5.0, -5.0))
+
+    def cell(x, y):
+        return int((y + 5.0) / res), int((x + 5.0) / res)
+
+    # open space: a straight plan up the y axis far from the block; the farthest point wins
+    pose = np.array([-2.0, -1.0, math.pi / 2])
+    path = [cell(-2.0, -1.0 + 0.1 * k) for k in range(9)]
+    assert op._in_sight(0, pose, path) == path[-1]
+    # round the block's corner (0.5, 0.5): up x = 0, then right along y = 1.0
+    pose = np.array([0.0, -0.5, math.pi / 2])
+    path = [cell(0.0, -0.5 + 0.1 * k) for k in range(16)] + [cell(0.1 * k, 1.0)
+                                                             for k in range(1, 9)]
+    chosen = op._in_sight(0, pose, path)
+    k = path.index(chosen)
+    assert 0 < k < len(path) - 1  # a shortcut, but not the last point round the corner
+    target = np.array([(chosen[1] + 0.5) * res - 5.0, (chosen[0] + 0.5) * res - 5.0])
+    start, corner = pose[:2], np.array([0.5, 0.5])
+    t = np.clip(np.dot(corner - start, target - start) / np.dot(target - start, target - start),
+                0, 1)
+    assert np.linalg.norm(start + t * (target - start) - corner) > 0.35  # the chord is clear
+    # the straight line to the last point would cut the corner
+    last = np.array([(path[-1][1] + 0.5) * res - 5.0, (path[-1][0] + 0.5) * res - 5.0])
+    t = np.clip(np.dot(corner - start, last - start) / np.dot(last - start, last - start), 0, 1)
+    assert np.linalg.norm(start + t * (last - start) - corner) < 0.35
