@@ -98,14 +98,14 @@ def shortest_path_length(arena, start, goal, clearance: float, resolution: float
 
 
 def obstacle_distance(occupied: np.ndarray, resolution: float, up_to: float) -> np.ndarray:
-    """Approximate distance (m, Chebyshev rings) from every cell to the nearest occupied
-    one, saturated at ``up_to``."""
-    out = np.full(occupied.shape, float(up_to))
-    out[occupied] = 0.0
-    for k in range(1, int(math.ceil(up_to / resolution)) + 1):
-        ring = dilate(occupied, k) & (out == up_to)
-        out[ring] = min(k * resolution, up_to)
-    return out
+    """Approximate distance (m, Chebyshev rings: k cells in any direction count k *
+    ``resolution``) from every cell to the nearest occupied one, saturated at ``up_to``."""
+    from scipy.ndimage import distance_transform_cdt
+
+    if not occupied.any():
+        return np.full(occupied.shape, float(up_to))
+    rings = distance_transform_cdt(~occupied, metric="chessboard")
+    return np.minimum(rings * resolution, float(up_to))
 
 
 def dilate(mask: np.ndarray, k: int) -> np.ndarray:

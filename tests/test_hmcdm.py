@@ -186,6 +186,26 @@ def test_cost_to_go_with_cell_costs_by_hand():
     np.testing.assert_allclose(d, [[0.0, 2.0, 4.0]])
 
 
+def test_obstacle_distance_is_the_chebyshev_ring_count_to_the_bit():
+    """The distance transform against rings grown one cell at a time (what obstacle_distance
+    computed before scipy): k cells away in any direction is k * resolution, saturated."""
+    from hmrl.planning import dilate, obstacle_distance
+
+    rng = np.random.default_rng(5)
+    for density, resolution, up_to in ((0.0, 0.1, 1.0), (0.01, 0.1, 1.0), (0.2, 0.2, 0.45),
+                                       (0.05, 0.05, 1.05)):
+        occupied = rng.random((23, 31)) < density
+        ref = np.full(occupied.shape, up_to)
+        ref[occupied] = 0.0
+        for k in range(1, int(math.ceil(up_to / resolution)) + 1):
+            ref[dilate(occupied, k) & (ref == up_to)] = min(k * resolution, up_to)
+        np.testing.assert_array_equal(obstacle_distance(occupied, resolution, up_to), ref)
+    one = np.zeros((5, 5), bool)
+    one[2, 2] = True  # by hand: the ring next to it at 0.1, the border at 0.2
+    out = obstacle_distance(one, 0.1, 1.0)
+    assert out[2, 2] == 0 and out[1, 1] == out[2, 3] == 0.1 and out[0, 0] == out[4, 2] == 0.2
+
+
 def test_cost_to_go_equals_a_plain_bellman_ford_to_the_bit():
     """Dijkstra against the fixed point of the grid's own recurrence (what cost_to_go computed
     before scipy), on random grids with and without cell costs: the same floats, so plans and
