@@ -64,7 +64,8 @@ def _stub_env(bounds=(-5.0, -5.0, 5.0, 5.0), beams: int = 181):
     arena = SimpleNamespace(bounds=bounds)
     return SimpleNamespace(beam_angles=np.linspace(-math.pi / 2, math.pi / 2, beams),
                            num_robots=1, scenarios=[SimpleNamespace(arena=arena)],
-                           config=SimpleNamespace(lidar=SimpleNamespace(max_range=10.0)))
+                           config=SimpleNamespace(lidar=SimpleNamespace(max_range=10.0),
+                                                  robot=SimpleNamespace(w_max=1.0)))
 
 
 def _operator(**overrides) -> SimulatedOperator:
@@ -168,3 +169,24 @@ def test_sight_pursuit_takes_the_farthest_plan_point_it_can_reach_clear_of_a_cor
     last = np.array([(path[-1][1] + 0.5) * res - 5.0, (path[-1][0] + 0.5) * res - 5.0])
     t = np.clip(np.dot(corner - start, last - start) / np.dot(last - start, last - start), 0, 1)
     assert np.linalg.norm(start + t * (last - start) - corner) < 0.35
+
+
+def test_slow_clearance_slows_the_sight_pursuit_near_obstacles_only():
+    from hmrl.planning import cost_to_go, obstacle_distance
+
+    res = 0.1
+    occupied = np.zeros((100, 100), bool)  # world [-5, 5]^2; a wall along x = 0.5 (column 55)
+    occupied[:, 55] = True
+    clearance = obstacle_distance(occupied, res, 1.0)
+    free = clearance > 0.3
+    speeds = {}
+    for slow in (0.0, 0.7):
+        op = _operator(pursuit="sight", slow_clearance=slow, inflation=0.3)
+        op._grids[0], op._clearances[0] = (free, (-5.0, -5.0)), clearance
+        for x in (-2.95, 0.05):  # driving straight up, 3.5 m and 0.5 m (5 cells) from the wall
+            op.env.scenarios[0].goal = (x, 4.0)
+            op._fields[0] = cost_to_go(free, (90, int((x + 5.0) / res)), res)
+            speeds[slow, x] = op._pursuit(0, np.array([x, -2.0, math.pi / 2]))[0]
+    assert speeds[0.0, -2.95] == speeds[0.7, -2.95] == pytest.approx(0.8)  # cruise speed
+    assert speeds[0.0, 0.05] == pytest.approx(0.8)  # off: no slowing by the wall
+    assert speeds[0.7, 0.05] == pytest.approx(0.8 * (0.5 - 0.3) / (0.7 - 0.3))  # 0.4 m/s

@@ -432,12 +432,7 @@ class SimulatedOperator:
         hit = ranges < self.env.config.lidar.max_range - 1e-3
         if not hit.any():
             return False
-        if self.config.join_distance > 0:
-            x, y = self._returns(pose, ranges, hit).T
-        else:
-            angles = pose[2] + self._beam_angles[hit]
-            x = pose[0] + ranges[hit] * np.cos(angles)
-            y = pose[1] + ranges[hit] * np.sin(angles)
+        x, y = self._returns(pose, ranges, hit).T
         res = self.config.resolution
         rows = np.clip(((y - origin[1]) / res).astype(int), 0, hits.shape[0] - 1)
         cols = np.clip(((x - origin[0]) / res).astype(int), 0, hits.shape[1] - 1)
