@@ -28,3 +28,4 @@ imitation_weight: 0.0      # > 0: + that x mean|Q| x mean((a - a_h)^2) on human 
 imitation_weight_end: null # a number: the weight goes linearly to it over imitation_anneal_frames (null: constant)
 imitation_anneal_frames: 0
 imitation_anneal_start: 0  # env frames the weight is held before the anneal begins
+n_steps: 1                 # > 1: n-step TD targets over the executed actions (hmrl.training.nstep); 1: TD3

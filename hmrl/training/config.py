@@ -57,6 +57,8 @@ class AlgoConfig:
     ``imitation_anneal_start`` (held until then) and stays there
     (:meth:`imitation_weight_at`; trust the human while the critic knows little, as DAPG
     decays its demonstration term).
+    ``n_steps`` > 1: n-step TD targets (the discounted reward of up to n executed steps, then
+    the bootstrap; :mod:`hmrl.training.nstep`). 1: TD3's one-step targets, as in the paper.
     """
 
     gamma: float = 0.99
@@ -88,10 +90,19 @@ class AlgoConfig:
     imitation_weight_end: float | None = None
     imitation_anneal_frames: int = 0
     imitation_anneal_start: int = 0
+    n_steps: int = 1
 
     def __post_init__(self) -> None:
         if self.objective not in ("td3", "pvp"):
             raise ValueError(f"algo.objective must be td3 or pvp, got {self.objective!r}")
+        if isinstance(self.n_steps, bool) or not isinstance(self.n_steps, int) \
+                or self.n_steps < 1:
+            raise ValueError(f"algo.n_steps must be an integer >= 1 (1: TD3's one-step "
+                             f"targets), got {self.n_steps!r}")
+        if self.n_steps > 1 and self.objective != "td3":
+            raise ValueError(f"algo.n_steps={self.n_steps} sums the env reward over n steps; "
+                             f"algo.objective={self.objective} learns without it: use "
+                             "n_steps=1")
         for name in ("reward_scale", "preactivation_penalty", "imitation_weight"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):

@@ -53,6 +53,11 @@ class Learner:
         else:
             self.buffer = make_replay_buffer(algo, scratch_dir=scratch_dir)
         self.weight = weight
+        self.n_step = None
+        if algo.n_steps > 1:  # n-step targets: each batch's windows, held steps carried over
+            from hmrl.training.nstep import NStepWindow
+
+            self.n_step = NStepWindow(algo.n_steps, algo.gamma, STORED_KEYS)
         self.frames = 0
         self._debt = 0.0
 
@@ -61,10 +66,16 @@ class Learner:
         return self.td3.actor
 
     def observe(self, data: TensorDictBase) -> int:
-        """Store the batch (its executed actions) and advance noise and w_m; returns frames."""
+        """Store the batch (its executed actions; with ``algo.n_steps`` > 1 its n-step
+        transitions, from a ``[robots, time]`` batch) and advance noise and w_m; returns
+        frames."""
         frames = data.numel()
-        rows = data.reshape(-1).select(*STORED_KEYS, strict=False)
-        self.buffer.extend(rows)
+        if self.n_step is not None:
+            rows = self.n_step(data)
+        else:
+            rows = data.reshape(-1).select(*STORED_KEYS, strict=False)
+        if rows.numel():
+            self.buffer.extend(rows)
         if self.human_buffer is not None:
             if HUMAN_ACTIVE not in rows.keys(True):
                 raise KeyError("algo.objective=pvp learns from the human's takeovers, but the "
@@ -118,9 +129,12 @@ class Learner:
         return torch.cat([self.buffer.sample(size - human), self.human_buffer.sample(human)])
 
     def state_dict(self) -> dict:
-        return {"td3": self.td3.state_dict(), "noise": self.noise.state_dict(),
-                "frames": self.frames, "debt": self._debt,
-                "weight": None if self.weight is None else self.weight.state_dict()}
+        state = {"td3": self.td3.state_dict(), "noise": self.noise.state_dict(),
+                 "frames": self.frames, "debt": self._debt,
+                 "weight": None if self.weight is None else self.weight.state_dict()}
+        if self.n_step is not None:
+            state["n_step"] = self.n_step.state_dict()
+        return state
 
     def load_state_dict(self, state: dict) -> None:
         self.td3.load_state_dict(state["td3"])
@@ -128,3 +142,5 @@ class Learner:
         self.frames, self._debt = int(state["frames"]), float(state["debt"])
         if self.weight is not None and state.get("weight") is not None:
             self.weight.load_state_dict(state["weight"])
+        if self.n_step is not None and state.get("n_step") is not None:
+            self.n_step.load_state_dict(state["n_step"])

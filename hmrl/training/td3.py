@@ -23,6 +23,7 @@ from torchrl.objectives.utils import distance_loss
 from hmrl.models import make_actor, make_critic
 from hmrl.models.networks import TFCCritic, tfc_q_value
 from hmrl.training.config import AlgoConfig, ModelConfig
+from hmrl.training.nstep import STEPS_KEY
 
 __all__ = [
     "REPLAY_KEYS",
@@ -60,8 +61,9 @@ class TwinCriticTD3Loss(TD3Loss):
 
     The same quantities as the parent: target policy smoothing, the smaller of the twin target
     Q's, TD(0) targets through ``gamma`` of the value estimator (``terminated`` stops the
-    bootstrap), the distance loss summed over the critics; the actor maximises Q1. What differs
-    is how: both critics in one batched matmul per layer on their stacked parameters (no
+    bootstrap; n-step transitions, :mod:`hmrl.training.nstep`, discount by ``gamma`` to the
+    power of their ``steps_to_next_obs``), the distance loss summed over the critics; the
+    actor maximises Q1. What differs is how: both critics in one batched matmul per layer on their stacked parameters (no
     ``vmap``), no per-call parameter swapping for the online actor (its parameters are the
     module's own), no TensorDict round trips, and the actor loss evaluates Q1 only (the
     parent evaluates both and uses the first). ``scripts/bench_learner.py`` measures it.
@@ -118,7 +120,11 @@ class TwinCriticTD3Loss(TD3Loss):
                                  self._frozen).squeeze(-1).min(0).values
             reward = self.reward_scale * tensordict.get(("next", keys.reward)).squeeze(-1)
             alive = ~tensordict.get(("next", keys.terminated)).squeeze(-1)
-            target = reward + self.value_estimator.gamma * alive * next_q
+            discount = self.value_estimator.gamma
+            steps = tensordict.get(STEPS_KEY, None)  # n-step transitions (algo.n_steps)
+            if steps is not None:
+                discount = discount ** steps.squeeze(-1).to(reward.dtype)
+            target = reward + discount * alive * next_q
         current = tfc_q_value(state, action, self._flat("qvalue_network_params"),
                               self._frozen).squeeze(-1)
         loss = distance_loss(current, target.expand_as(current),
