@@ -63,9 +63,9 @@ class TwinCriticTD3Loss(TD3Loss):
     Q's, TD(0) targets through ``gamma`` of the value estimator (``terminated`` stops the
     bootstrap; n-step transitions, :mod:`hmrl.training.nstep`, discount by ``gamma`` to the
     power of their ``steps_to_next_obs``), the distance loss summed over the critics; the
-    actor maximises Q1. What differs is how: both critics in one batched matmul per layer on their stacked parameters (no
-    ``vmap``), no per-call parameter swapping for the online actor (its parameters are the
-    module's own), no TensorDict round trips, and the actor loss evaluates Q1 only (the
+    actor maximises Q1. What differs is how: both critics in one batched matmul per layer on
+    their stacked parameters (no ``vmap``), no per-call parameter swapping for the online
+    actor (its parameters are the module's own), no TensorDict round trips, and the actor loss evaluates Q1 only (the
     parent evaluates both and uses the first). ``scripts/bench_learner.py`` measures it.
     ``reward_scale`` multiplies the env reward in the TD targets (1: TD3 as in the paper).
     ``preactivation_penalty`` > 0 adds that times the mean squared pre-tanh actor output to
