@@ -66,7 +66,8 @@ class TwinCriticTD3Loss(TD3Loss):
     actor maximises Q1. What differs is how: both critics in one batched matmul per layer on
     their stacked parameters (no ``vmap``), no per-call parameter swapping for the online
     actor (its parameters are the module's own), no TensorDict round trips, and the actor
-    loss evaluates Q1 only (the parent evaluates both and uses the first). ``scripts/bench_learner.py`` measures it.
+    loss evaluates Q1 only (the parent evaluates both and uses the first).
+    ``scripts/bench_learner.py`` measures it.
     ``reward_scale`` multiplies the env reward in the TD targets (1: TD3 as in the paper).
     ``preactivation_penalty`` > 0 adds that times the mean squared pre-tanh actor output to
     the actor loss (0: TD3 as in the paper). ``imitation_weight`` > 0 adds
