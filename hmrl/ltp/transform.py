@@ -82,6 +82,17 @@ class LTPGoal(Transform):
     pose, a world-frame goal, a planar scan and a polar goal works.
     """
 
+    #: per-step state assigned several times an update: stored as plain attributes, past
+    #: ``nn.Module.__setattr__`` (its parameter / buffer / module checks cost ~5 us a call;
+    #: none of these is one of those, and the extra state carries them into state_dict)
+    _PLAIN = frozenset({"memory", "spent", "_out", *("_" + name for name in _DECISION_STATE)})
+
+    def __setattr__(self, name: str, value) -> None:
+        if name in LTPGoal._PLAIN:
+            object.__setattr__(self, name, value)
+        else:
+            super().__setattr__(name, value)
+
     def __init__(self, config: LTPConfig | None = None, beam_angles=None,
                  max_range: float | None = None, pose_key: NestedKey = "pose",
                  goal_key: NestedKey = "goal_xy", ranges_key: NestedKey = ("lidar", "ranges"),
