@@ -22,6 +22,8 @@ __all__ = [
     "Paired",
     "Row",
     "aggregate",
+    "curve_pairs_table",
+    "curve_table",
     "ema",
     "load_evaluations",
     "markdown_table",
@@ -394,8 +396,7 @@ def paired_table(pairs: list[Paired]) -> str:
              "|---|---|---|---|---|---|---|---|---|"]
     for p in pairs:
         diffs = " / ".join(f"{100 * d:+.1f}" for d in p.differences)
-        mean, low, high = (100 * v for v in mean_ci(p.differences))
-        ci = f"{mean:+.1f} [{low:+.1f}, {high:+.1f}]" if len(p.seeds) > 1 else f"{mean:+.1f}"
+        ci = _fmt_diff([100 * d for d in p.differences])
         lines.append(f"| {p.a} vs {p.b} | {p.arena} | {len(p.seeds)} | {p.episodes} | {diffs} | "
                      f"{ci} | {p.a_only} | {p.b_only} | {p.p_value:.3g} |")
     return "\n".join(lines) + "\n"
@@ -448,6 +449,25 @@ def _fmt_ci(values: list[float], scale: float = 1.0, digits: int = 0,
     return f"{mean:.{digits}f} [{lo:.{digits}f}, {hi:.{digits}f}]"
 
 
+def _load_curves(results: str | Path, labels: list[str] | None = None
+                 ) -> dict[str, dict[int, list[dict]]]:
+    """The rows of every ``<label>_seed<k>/evals.csv`` under ``results``: label -> seed -> rows
+    (only ``labels`` when given); a ValueError when there is none."""
+    curves: dict[str, dict[int, list[dict]]] = {}
+    for folder in sorted(Path(results).iterdir()):
+        match = _SEED.match(folder.name)
+        if not match or not (folder / "evals.csv").exists() or \
+                (labels and match["label"] not in labels):
+            continue
+        rows = read_csv(folder / "evals.csv")
+        if rows:
+            curves.setdefault(match["label"], {})[int(match["seed"])] = rows
+    if not curves:
+        raise ValueError(f"no evals.csv under {results}/<label>_seed<k>/"
+                         + (f" for {labels}" if labels else ""))
+    return curves
+
+
 def curve_table(results: str | Path, labels: list[str] | None = None,
                 threshold: float = 0.8) -> str:
     """Markdown table of the learning curves under ``results`` (``<label>_seed<k>/evals.csv``
@@ -456,18 +476,8 @@ def curve_table(results: str | Path, labels: list[str] | None = None,
     takeover share so far; then the
     env frames and human steps at each seed's first evaluation with success >= ``threshold``
     (mean over the seeds reaching it, and how many did)."""
-    curves: dict[str, list[list[dict]]] = {}
-    for folder in sorted(Path(results).iterdir()):
-        match = _SEED.match(folder.name)
-        if not match or not (folder / "evals.csv").exists() or \
-                (labels and match["label"] not in labels):
-            continue
-        rows = read_csv(folder / "evals.csv")
-        if rows:
-            curves.setdefault(match["label"], []).append(rows)
-    if not curves:
-        raise ValueError(f"no evals.csv under {results}/<label>_seed<k>/"
-                         + (f" for {labels}" if labels else ""))
+    curves = {label: list(by_seed.values())
+              for label, by_seed in _load_curves(results, labels).items()}
     order = labels or sorted(curves)
     lines = [f"| run | seeds | env frames | success % | training collisions so far | "
              f"takeover % so far | to {100 * threshold:.0f} %: frames | human steps |",
@@ -495,6 +505,48 @@ def curve_table(results: str | Path, labels: list[str] | None = None,
                 f"{frames_to if i == 0 else ''} | "
                 f"{human_to if i == 0 else ''} |")
     return "\n".join(lines) + "\n"
+
+
+def curve_pairs_table(results: str | Path, pairs: list[tuple[str, str]]) -> str:
+    """Markdown table of paired differences between learning curves: for each ``(A, B)``
+    and each evaluation budget (env frames) both logged, the success of A minus B in points
+    and the training collisions of A minus B so far, per seed common to both (same seed, same
+    evaluation scenarios) and as the mean with its 95 % t-interval over those seeds."""
+    curves = _load_curves(results, sorted({label for pair in pairs for label in pair}))
+    lines = ["| A - B | seeds | env frames | success, points | per seed | "
+             "training collisions so far |", "|---|---|---|---|---|---|"]
+    for a, b in pairs:
+        for label in (a, b):
+            if label not in curves:
+                raise ValueError(f"no evals.csv under {results}/{label}_seed<k>/")
+        seeds = sorted(set(curves[a]) & set(curves[b]))
+        if not seeds:
+            raise ValueError(f"{a!r} and {b!r} share no seed")
+        by_frames = [{int(r["frames"]): r for r in curves[label][seed]}
+                     for seed in seeds for label in (a, b)]
+        budgets = sorted(set.intersection(*(set(rows) for rows in by_frames)))
+        if not budgets:
+            raise ValueError(f"{a!r} and {b!r} have no evaluation budget in common")
+        for i, frames in enumerate(budgets):
+            at = [(by_frames[2 * k][frames], by_frames[2 * k + 1][frames])
+                  for k in range(len(seeds))]
+            success = [100 * (ra["success_rate"] - rb["success_rate"]) for ra, rb in at]
+            collisions = [ra["training_collisions"] - rb["training_collisions"] for ra, rb in at
+                          if all(isinstance(r.get("training_collisions"), (int, float))
+                                 for r in (ra, rb))]
+            per_seed = " / ".join(f"{d:+.0f}" for d in success)
+            lines.append(f"| {f'{a} - {b}' if i == 0 else ''} | {len(seeds) if i == 0 else ''} "
+                         f"| {frames:,} | {_fmt_diff(success)} | {per_seed} | "
+                         f"{_fmt_diff(collisions)} |")
+    return "\n".join(lines) + "\n"
+
+
+def _fmt_diff(values: list[float]) -> str:
+    """A signed mean and its 95 % t-interval over seeds (no interval for one seed)."""
+    if not values:
+        return ""
+    mean, lo, hi = mean_ci(values)
+    return f"{mean:+.1f}" if len(values) == 1 else f"{mean:+.1f} [{lo:+.1f}, {hi:+.1f}]"
 
 
 def write_between_markers(path: str | Path, text: str, name: str = "report") -> None:

@@ -12,7 +12,8 @@ adds each comparison's mean over the arenas (per seed, then the interval over se
 ``--training`` prints the training runs' table instead (frames, updates, episodes, wall
 time, takeover);
 ``--curves`` the learning curves' table (``evals.csv`` of the training runs: success,
-training collisions and takeover at each evaluation budget, frames and human steps to 80 %);
+training collisions and takeover at each evaluation budget, frames and human steps to 80 %;
+with ``--paired A:B`` also A minus B per common seed at each budget, with the t-interval);
 ``--suite`` the benchmark suite's columns (docs/benchmark.md).
 
 Run: ``python scripts/report.py [--results docs/results] [--arena standard trap_field]
@@ -28,6 +29,7 @@ import sys
 def main(argv: list[str] | None = None) -> int:
     from hmrl.reporting import (
         aggregate,
+        curve_pairs_table,
         curve_table,
         family_mean,
         load_evaluations,
@@ -67,6 +69,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.curves:
         try:
             table = curve_table(args.results, args.label)
+            if args.paired:  # per-seed differences of the curves, A - B
+                pairs = [_pair(parser, spec) for spec in args.paired]
+                table += "\n" + curve_pairs_table(args.results, pairs)
         except ValueError as err:
             print(f"report: {err}", file=sys.stderr)
             return 1
@@ -101,9 +106,7 @@ def main(argv: list[str] | None = None) -> int:
         table = markdown_table(rows, args.arena)
     pairs = []
     for spec in args.paired:
-        a, sep, b = spec.partition(":")
-        if not (sep and a and b):
-            parser.error(f"--paired wants LABEL_A:LABEL_B, got {spec!r}")
+        a, b = _pair(parser, spec)
         try:
             for la, lb in pair_labels(records, a, b):
                 # without --arena: every arena where both labels have a common seed
@@ -125,6 +128,13 @@ def main(argv: list[str] | None = None) -> int:
     if args.write:
         write_between_markers(args.write, table, args.block)
     return 0
+
+
+def _pair(parser: argparse.ArgumentParser, spec: str) -> tuple[str, str]:
+    a, sep, b = spec.partition(":")
+    if not (sep and a and b):
+        parser.error(f"--paired wants LABEL_A:LABEL_B, got {spec!r}")
+    return a, b
 
 
 if __name__ == "__main__":

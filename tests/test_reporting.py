@@ -336,3 +336,33 @@ def test_family_mean_averages_each_seed_over_families_and_needs_the_same_seeds(t
     assert report.main(["--results", str(tmp_path), "--paired", "a:b", "--arena", "rooms",
                         "--family-mean", "--paired-only"]) == 0
     assert "mean of" not in capsys.readouterr().out  # one arena: no mean row
+
+
+def test_curve_pairs_give_per_seed_differences_and_their_interval(tmp_path):
+    from hmrl.reporting import curve_pairs_table
+
+    fields = ["frames", "success_rate", "training_collisions"]
+    logs = {"new_seed0": [[10000, 0.60, 40], [30000, 0.77, 78]],
+            "new_seed1": [[10000, 0.50, 38], [30000, 0.81, 63]],
+            "new_seed2": [[10000, 0.61, 40], [30000, 0.86, 67]],
+            "old_seed0": [[10000, 0.54, 36], [30000, 0.71, 69]],
+            "old_seed1": [[10000, 0.65, 30], [30000, 0.71, 60]],
+            "old_seed7": [[10000, 0.10, 99], [30000, 0.20, 99]]}  # no partner: left out
+    for name, rows in logs.items():
+        (tmp_path / name).mkdir()
+        with open(tmp_path / name / "evals.csv", "w", newline="") as f:
+            csv.writer(f).writerows([fields, *rows])
+    lines = curve_pairs_table(tmp_path, [("new", "old")]).splitlines()
+    # seeds 0 and 1: at 10k +6 and -15 (mean -4.5, sd 14.85, t(1) 12.706 -> +-133.4);
+    # collisions +4 and +8: +6 +- 25.4
+    assert lines[2] == ("| new - old | 2 | 10,000 | -4.5 [-137.9, +128.9] | +6 / -15 | "
+                        "+6.0 [-19.4, +31.4] |")
+    # at 30k +6 and +10: mean +8, sd 2.83 -> +-25.4; collisions +9 and +3: +6 +- 38.1
+    assert lines[3] == "|  |  | 30,000 | +8.0 [-17.4, +33.4] | +6 / +10 | +6.0 [-32.1, +44.1] |"
+    with pytest.raises(ValueError, match="share no seed"):
+        (tmp_path / "lone_seed5").mkdir()
+        with open(tmp_path / "lone_seed5" / "evals.csv", "w", newline="") as f:
+            csv.writer(f).writerows([fields, [10000, 0.5, 1]])
+        curve_pairs_table(tmp_path, [("lone", "old")])
+    with pytest.raises(ValueError, match="no evals.csv"):
+        curve_pairs_table(tmp_path, [("new", "missing")])
