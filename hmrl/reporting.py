@@ -522,14 +522,14 @@ def curve_pairs_table(results: str | Path, pairs: list[tuple[str, str]]) -> str:
         seeds = sorted(set(curves[a]) & set(curves[b]))
         if not seeds:
             raise ValueError(f"{a!r} and {b!r} share no seed")
-        by_frames = [{int(r["frames"]): r for r in curves[label][seed]}
-                     for seed in seeds for label in (a, b)]
-        budgets = sorted(set.intersection(*(set(rows) for rows in by_frames)))
+        # per common seed, the (A, B) rows by evaluation budget
+        runs = [tuple({int(r["frames"]): r for r in curves[label][seed]} for label in (a, b))
+                for seed in seeds]
+        budgets = sorted(set.intersection(*(set(rows) for run in runs for rows in run)))
         if not budgets:
             raise ValueError(f"{a!r} and {b!r} have no evaluation budget in common")
         for i, frames in enumerate(budgets):
-            at = [(by_frames[2 * k][frames], by_frames[2 * k + 1][frames])
-                  for k in range(len(seeds))]
+            at = [(of_a[frames], of_b[frames]) for of_a, of_b in runs]
             success = [100 * (ra["success_rate"] - rb["success_rate"]) for ra, rb in at]
             collisions = [ra["training_collisions"] - rb["training_collisions"] for ra, rb in at
                           if all(isinstance(r.get("training_collisions"), (int, float))

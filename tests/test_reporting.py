@@ -359,10 +359,10 @@ def test_curve_pairs_give_per_seed_differences_and_their_interval(tmp_path):
                         "+6.0 [-19.4, +31.4] |")
     # at 30k +6 and +10: mean +8, sd 2.83 -> +-25.4; collisions +9 and +3: +6 +- 38.1
     assert lines[3] == "|  |  | 30,000 | +8.0 [-17.4, +33.4] | +6 / +10 | +6.0 [-32.1, +44.1] |"
+    (tmp_path / "lone_seed5").mkdir()
+    with open(tmp_path / "lone_seed5" / "evals.csv", "w", newline="") as f:
+        csv.writer(f).writerows([fields, [10000, 0.5, 1]])
     with pytest.raises(ValueError, match="share no seed"):
-        (tmp_path / "lone_seed5").mkdir()
-        with open(tmp_path / "lone_seed5" / "evals.csv", "w", newline="") as f:
-            csv.writer(f).writerows([fields, [10000, 0.5, 1]])
         curve_pairs_table(tmp_path, [("lone", "old")])
     with pytest.raises(ValueError, match="no evals.csv"):
         curve_pairs_table(tmp_path, [("new", "missing")])
