@@ -11,8 +11,8 @@ import math
 
 import numpy as np
 
-__all__ = ["clearance_grid", "cost_to_go", "dilate", "obstacle_distance", "shortest_path_length",
-           "world_to_cell"]
+__all__ = ["clearance_grid", "cost_to_go", "dilate", "field_distance", "goal_distance_field",
+           "obstacle_distance", "shortest_path_length", "world_to_cell"]
 
 
 _MOVES = ((-1, 0, 1.0), (1, 0, 1.0), (0, -1, 1.0), (0, 1, 1.0),
@@ -95,6 +95,33 @@ def shortest_path_length(arena, start, goal, clearance: float, resolution: float
         return math.inf
     dist = cost_to_go(free, g, resolution)
     return float(dist[s]) if math.isfinite(dist[s]) else math.inf
+
+
+def goal_distance_field(arena, goal, clearance: float, resolution: float = 0.1) -> np.ndarray:
+    """Path distance (m) to ``goal`` (world frame) from every cell of ``arena``'s grid through
+    cells at least ``clearance`` m from every obstacle (:func:`cost_to_go` over
+    :func:`clearance_grid`); ``inf`` where blocked or cut off."""
+    free = clearance_grid(arena, resolution) >= clearance
+    return cost_to_go(free, world_to_cell(arena, goal, resolution, free.shape), resolution)
+
+
+def field_distance(field: np.ndarray, corner: tuple[float, float], resolution: float,
+                   xy) -> float:
+    """Distance (m) to the goal from the world point ``xy`` read off a cost-to-go ``field``
+    whose cell ``(0, 0)`` has its lower-left corner at ``corner`` (world frame, m): the
+    smallest ``field[cell] + |xy - centre(cell)|`` over the 3 x 3 cells around ``xy``'s, so
+    the value changes continuously within a cell instead of in ``resolution`` steps (exact
+    on a straight free line to the goal, up to the field's own 8-connected error). ``inf``
+    when none of those cells is reachable."""
+    h, w = field.shape
+    c = int(np.clip((xy[0] - corner[0]) // resolution, 0, w - 1))
+    r = int(np.clip((xy[1] - corner[1]) // resolution, 0, h - 1))
+    r0, c0 = max(r - 1, 0), max(c - 1, 0)
+    block = field[r0:r + 2, c0:c + 2]
+    ys = corner[1] + (np.arange(r0, r0 + block.shape[0]) + 0.5) * resolution
+    xs = corner[0] + (np.arange(c0, c0 + block.shape[1]) + 0.5) * resolution
+    offset = np.hypot(xs[None, :] - xy[0], ys[:, None] - xy[1])
+    return float((block + offset).min())
 
 
 def obstacle_distance(occupied: np.ndarray, resolution: float, up_to: float) -> np.ndarray:

@@ -255,3 +255,63 @@ def test_a_closed_env_says_so():
             use()
     with pytest.raises(ValueError, match="num_robots must be an int"):
         LidarNavEnv(True)
+
+
+def _rewards_and_poses(env, actions):
+    td = env.reset()
+    rewards, poses = [], [td["pose"][0].numpy().copy()]
+    for a in actions:
+        td = env.step(TensorDict({"action": torch.tensor([a])}, batch_size=[1]))["next"]
+        rewards.append(float(td["reward"][0, 0]))
+        poses.append(td["pose"][0].numpy().copy())
+    return np.array(rewards), np.array(poses)
+
+
+def test_progress_term_adds_k_times_the_distance_gained(open_arena):
+    from hmrl.reward import RewardConfig
+
+    goal = np.array([6.0, 2.0])
+    actions = [(1.0, 0.0)] * 5 + [(0.0, 1.0)] * 5 + [(-1.0, -0.5)] * 3  # ahead, curve, turn
+    plain, poses = _rewards_and_poses(fixed_env(open_arena, (0, 0, 0), tuple(goal)), actions)
+    shaped, poses2 = _rewards_and_poses(
+        fixed_env(open_arena, (0, 0, 0), tuple(goal),
+                  reward=RewardConfig(progress_weight=5.0)), actions)
+    np.testing.assert_array_equal(poses, poses2)  # the term changes the reward only
+    d = np.hypot(*(goal - poses[:, :2]).T)
+    np.testing.assert_allclose(shaped - plain, 5.0 * (d[:-1] - d[1:]), atol=1e-5)
+    assert (shaped - plain)[:5].min() > 0.1  # 0.1 m a step almost straight at the goal
+
+
+def test_path_progress_follows_the_way_round_a_wall():
+    from hmrl.reward import RewardConfig
+
+    # a wall x in [1.9, 2.1], y in [-3, 3] between the robot at the origin and the goal at
+    # (4, 0): along the free space (0.2 m clearance) the way is round an end of the wall, so
+    # driving straight at the goal gains far less path distance than straight-line distance
+    wall = make_arena(boxes=[(2.0, 0.0, 0.1, 3.0, 0.0)], half=8.0)
+    config = RewardConfig(progress_weight=1.0, progress_distance="path")
+    env = fixed_env(wall, (0.0, 0.0, 0.0), (4.0, 0.0), reward=config)
+    plain = fixed_env(wall, (0.0, 0.0, 0.0), (4.0, 0.0))
+    straight, _ = _rewards_and_poses(env, [(1.0, 0.0)] * 10)  # 1 m at the wall
+    reference, _ = _rewards_and_poses(plain, [(1.0, 0.0)] * 10)
+    gained = float((straight - reference).sum())
+    # path length from (x, 0): up to (2, 3.2), then down to the goal; 1 m along x gains
+    # sqrt(2^2 + 3.2^2) - sqrt(1^2 + 3.2^2) = 0.421 m (the grid's 8-connected paths are
+    # within a few cm of it), against 1 m in a straight line
+    assert gained == pytest.approx(math.hypot(2, 3.2) - math.hypot(1, 3.2), abs=0.06)
+    state = env.get_extra_state()
+    again = fixed_env(wall, (0.0, 0.0, 0.0), (4.0, 0.0), reward=config)
+    again.reset()
+    again.set_extra_state(state)  # the field is rebuilt from the scenario, the distance kept
+    a, _ = _rewards_and_poses_from(env, [(1.0, 0.0)] * 3)
+    b, _ = _rewards_and_poses_from(again, [(1.0, 0.0)] * 3)
+    np.testing.assert_array_equal(a, b)
+
+
+def _rewards_and_poses_from(env, actions):
+    rewards, poses = [], []
+    for a in actions:
+        td = env.step(TensorDict({"action": torch.tensor([a])}, batch_size=[1]))["next"]
+        rewards.append(float(td["reward"][0, 0]))
+        poses.append(td["pose"][0].numpy().copy())
+    return np.array(rewards), np.array(poses)

@@ -27,6 +27,9 @@ reward:                # Eqs. (4)-(5)
   goal_reward: 100.0
   collision_reward: -100.0
   proximity_range: 1.0
+  progress_weight: 0.0   # not in the paper: + k (d_t - d_{t+1}) per step (hmrl.reward)
+  progress_distance: euclidean   # or path: along the free space (true map, training signal)
+  progress_clearance: 0.2        # m, path cells this far from every obstacle
 scenario:
   map_file: null       # null = procedural arena; else a primitives or map_server YAML
   arena_size: 10.0

@@ -2,7 +2,8 @@
 
 Per step (all robots at once): the actor-space action is mapped by Eq. (2), delayed by the
 command latency, perturbed by Gaussian noise, integrated with unicycle kinematics; then one
-lidar cast for every robot, the termination checks and the reward of Eqs. (4)-(5).
+lidar cast for every robot, the termination checks and the reward of Eqs. (4)-(5) (with the
+optional progress term of :class:`~hmrl.reward.RewardConfig`, off by default).
 
 Keys (``N`` = number of robots; world frame = the arena's frame):
 
@@ -44,13 +45,16 @@ from hmrl.geometry import (
     sector_minima,
     unicycle_step,
 )
-from hmrl.reward import navigation_reward
+from hmrl.planning import field_distance, goal_distance_field
+from hmrl.reward import navigation_reward, progress_reward
 
 __all__ = ["LidarNavEnv"]
 
 # padding rows: degenerate obstacles far outside every arena
 _BOX_PAD = np.array([1.0e6, 1.0e6, 0.0, 0.0, 0.0])
 _CYLINDER_PAD = np.array([1.0e6, 1.0e6, 0.0])
+#: cell size (m) of the path-distance field of the progress term (as the planner's SPL grid)
+_FIELD_RESOLUTION = 0.1
 
 
 def _put_rows(table: np.ndarray, i: int, rows: np.ndarray, pad: np.ndarray) -> np.ndarray:
@@ -111,6 +115,10 @@ class LidarNavEnv(EnvBase):
         self._steps = np.zeros(n, dtype=np.int64)
         self._ranges = np.zeros((n, lidar.num_beams))  # observed (noisy) ranges
         self._flags = np.zeros((n, 3), dtype=bool)  # success, collision, timeout
+        # reward.progress_weight > 0: the distance to the goal (m) after the last step, and
+        # with progress_distance=path each robot's path-distance field of its episode
+        self._goal_distance = np.zeros(n)
+        self._fields: list[np.ndarray | None] = [None] * n
         # obstacles of all arenas, padded to equal counts, for the exact contact check
         self._boxes = np.tile(_BOX_PAD, (n, 1, 1))
         self._cylinders = np.tile(_CYLINDER_PAD, (n, 1, 1))
@@ -173,6 +181,7 @@ class LidarNavEnv(EnvBase):
         goals, command queue, step counts, last scan, flags, the scenarios and the RNGs (part
         of ``state_dict()``)."""
         return {**{k: getattr(self, k).copy() for k in self._STATE},
+                "goal_distance": self._goal_distance.copy(),
                 "scenarios": list(self.scenarios), "rng": self.rng_state()}
 
     def set_extra_state(self, state: dict) -> None:
@@ -188,6 +197,12 @@ class LidarNavEnv(EnvBase):
             self.scenarios[i] = scenario
             if scenario is not None:
                 self._install_arena(i, scenario.arena)
+                self._plan_progress(i)
+        # checkpoints from before the progress term have no goal_distance: recompute it
+        if "goal_distance" in state:
+            self._goal_distance = state["goal_distance"].copy()
+        elif all(sc is not None for sc in self.scenarios):
+            self._goal_distance = self._distance_to_goal(self._all)
         self.set_rng_state(state["rng"])
 
     # ------------------------------------------------------------------ geometry helpers
@@ -202,6 +217,24 @@ class LidarNavEnv(EnvBase):
         xy = self._pose[:, :2]
         return np.minimum(box_distance(xy, self._boxes).min(-1),
                           cylinder_distance(xy, self._cylinders).min(-1))
+
+    def _plan_progress(self, i: int) -> None:
+        """Robot i's path-distance field for the progress term (``progress_distance=path``)."""
+        reward = self.config.reward
+        if reward.progress_weight > 0 and reward.progress_distance == "path":
+            scenario = self.scenarios[i]
+            self._fields[i] = goal_distance_field(scenario.arena, scenario.goal,
+                                                  reward.progress_clearance, _FIELD_RESOLUTION)
+
+    def _distance_to_goal(self, idx: np.ndarray) -> np.ndarray:
+        """Distance (m) from the robots ``idx`` to their goals: straight or along the free
+        space, as ``reward.progress_distance`` says (``inf`` where no path is left)."""
+        if self.config.reward.progress_distance == "euclidean":
+            to_goal = self._goal[idx] - self._pose[idx, :2]
+            return np.hypot(to_goal[:, 0], to_goal[:, 1])
+        return np.array([field_distance(self._fields[i], self.scenarios[i].arena.bounds[:2],
+                                        _FIELD_RESOLUTION, self._pose[i, :2]) for i in idx],
+                        dtype=float)
 
     def _scan(self, idx: np.ndarray) -> np.ndarray:
         """True (noise-free) ranges ``[len(idx), B]`` (m) for the robots ``idx``."""
@@ -233,7 +266,10 @@ class LidarNavEnv(EnvBase):
             self._install_arena(int(i), scenario.arena)
             self._pose[i] = scenario.start
             self._goal[i] = scenario.goal
+            self._plan_progress(int(i))
         if len(idx):
+            if self.config.reward.progress_weight > 0:
+                self._goal_distance[idx] = self._distance_to_goal(idx)
             self._last_cmd[idx] = 0.0
             self._queue[idx] = 0.0
             self._steps[idx] = 0
@@ -272,7 +308,13 @@ class LidarNavEnv(EnvBase):
         collision &= ~success
         terminated = success | collision
         timeout = (self._steps >= term.max_steps) & ~terminated
-        reward = navigation_reward(executed, l_min, success, collision, cfg.reward)
+        progress = None
+        if cfg.reward.progress_weight > 0:
+            distance = self._distance_to_goal(self._all)
+            progress = progress_reward(self._goal_distance, distance, cfg.reward.progress_weight)
+            # where no path is left (inside an obstacle's clearance) keep the last distance
+            self._goal_distance = np.where(np.isfinite(distance), distance, self._goal_distance)
+        reward = navigation_reward(executed, l_min, success, collision, cfg.reward, progress)
         self._observe(self._all, true_ranges)
         self._flags = np.stack((success, collision, timeout), axis=-1)
         out = self._output(terminated | timeout)
