@@ -58,6 +58,25 @@ def test_cost_to_go_around_a_wall():
     assert d[0, 2] == pytest.approx(2 * math.sqrt(2))
 
 
+def test_field_distance_is_continuous_within_cells_and_inf_when_cut_off():
+    from hmrl.planning import field_distance
+
+    free = np.ones((5, 5), dtype=bool)
+    d = cost_to_go(free, (2, 4), 1.0)  # goal cell centre at (4.5, 2.5) with corner (0, 0)
+    # on the goal's row the 3 x 3 cells give the straight distance, not whole cells
+    for x in (0.5, 1.3, 2.75, 4.5):
+        assert field_distance(d, (0.0, 0.0), 1.0, (x, 2.5)) == pytest.approx(4.5 - x)
+    # off the row: the best cell centre's cost plus the offset to it, here the cell (2, 3)
+    # (cost 1, centre (3.5, 2.5)) rather than the point's own (2, 2) (cost 2, 0.4 m away):
+    # 2.077, against the straight 2.040
+    assert field_distance(d, (0.0, 0.0), 1.0, (2.5, 2.9)) == pytest.approx(
+        1.0 + math.hypot(1.0, 0.4))
+    blocked = free.copy()
+    blocked[:, 1:4] = False
+    cut = cost_to_go(blocked, (2, 4), 1.0)
+    assert math.isinf(field_distance(cut, (0.0, 0.0), 1.0, (0.2, 2.5)))
+
+
 def hmcdm_env(arena, operator, n=2, w=0.5):
     weight = MachineWeight("constant", w)
     base = fixed_env(arena, (-3.0, 0.0, 0.0), (3.0, 0.0), num_robots=n)
