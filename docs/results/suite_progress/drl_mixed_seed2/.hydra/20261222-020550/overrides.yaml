@@ -1,0 +1,8 @@
+- experiment=basic_drl_fast_mixed
+- eval.checkpoint=/work/main/outputs/mixprog/basic_drl_fast_mixed_seed2/actor.pt
+- bench.families=[cul_de_sac,rooms,office,clutter,maze]
+- bench.trajectories=0
+- seed=0
+- name=drl_mixed
+- bench.label=drl_mixed
+- logger.progress_bar=false

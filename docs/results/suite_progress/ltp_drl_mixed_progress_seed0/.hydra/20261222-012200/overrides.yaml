@@ -1,0 +1,8 @@
+- experiment=ltp_drl
+- eval.checkpoint=/work/main/outputs/mixprog/basic_drl_fast_mixed_progress_seed0/actor.pt
+- bench.families=[cul_de_sac,rooms,office,clutter,maze]
+- bench.trajectories=0
+- seed=0
+- name=ltp_drl_mixed_progress
+- bench.label=ltp_drl_mixed_progress
+- logger.progress_bar=false
