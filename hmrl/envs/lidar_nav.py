@@ -201,7 +201,8 @@ class LidarNavEnv(EnvBase):
         # checkpoints from before the progress term have no goal_distance: recompute it
         if "goal_distance" in state:
             self._goal_distance = state["goal_distance"].copy()
-        elif all(sc is not None for sc in self.scenarios):
+        elif self.config.reward.progress_weight > 0 and all(
+                sc is not None for sc in self.scenarios):
             self._goal_distance = self._distance_to_goal(self._all)
         self.set_rng_state(state["rng"])
 
