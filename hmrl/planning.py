@@ -11,8 +11,9 @@ import math
 
 import numpy as np
 
-__all__ = ["clearance_grid", "cost_to_go", "dilate", "field_distance", "goal_distance_field",
-           "obstacle_distance", "shortest_path_length", "world_to_cell"]
+__all__ = ["clearance_grid", "collision_slack", "cost_to_go", "dilate", "field_distance",
+           "goal_distance_field", "obstacle_distance", "rollout", "shortest_path_length",
+           "world_to_cell"]
 
 
 _MOVES = ((-1, 0, 1.0), (1, 0, 1.0), (0, -1, 1.0), (0, 1, 1.0),
@@ -147,3 +148,41 @@ def dilate(mask: np.ndarray, k: int) -> np.ndarray:
     c = np.pad(np.pad(mask.astype(np.int32), k).cumsum(0).cumsum(1), ((1, 0), (1, 0)))
     total = c[s:s + h, s:s + w] - c[:h, s:s + w] - c[s:s + h, :w] + c[:h, :w]
     return total > 0
+
+
+def rollout(pose: np.ndarray, prefix: np.ndarray, commands: np.ndarray, steps: int,
+            dt: float) -> np.ndarray:
+    """Poses ``[A, steps, 3]`` (world frame) reached from ``pose`` ``[3]`` by first executing
+    the ``prefix`` ``[P, 2]`` of (v m/s, omega rad/s) commands already under way, then holding
+    each of ``commands`` ``[A, 2]`` for ``steps`` control periods of ``dt`` s: the env's own
+    kinematics (:func:`hmrl.geometry.unicycle_step`), noise-free, one pose per period."""
+    from hmrl.geometry import unicycle_step
+
+    here = np.asarray(pose, dtype=float)
+    for command in np.asarray(prefix, dtype=float).reshape(-1, 2):
+        here = unicycle_step(here, command, dt)
+    commands = np.asarray(commands, dtype=float)
+    here = np.broadcast_to(here, (len(commands), 3))
+    out = np.empty((len(commands), steps, 3))
+    for k in range(steps):
+        here = unicycle_step(here, commands, dt)
+        out[:, k] = here
+    return out
+
+
+def collision_slack(poses: np.ndarray, points: np.ndarray, collision_range: float,
+                    radius: float) -> np.ndarray:
+    """Margin (m) of each pose ``[..., 3]`` (x, y, yaw; world frame) to hmrl's collision rule
+    against obstacle points ``[M, 2]`` (world frame): the lidar's nearest return over its
+    front half-plane (bearing within +-90 deg) must stay at least ``collision_range`` away and
+    every point at least ``radius`` (the disc). Returns the smaller of the two margins,
+    ``[...]``; negative means the pose counts as a collision, ``inf`` without points."""
+    poses, points = np.asarray(poses, dtype=float), np.asarray(points, dtype=float)
+    if len(points) == 0:
+        return np.full(poses.shape[:-1], np.inf)
+    offset = points - poses[..., None, :2]  # [..., M, 2]
+    distance = np.hypot(offset[..., 0], offset[..., 1])
+    ahead = (offset[..., 0] * np.cos(poses[..., 2:3])
+             + offset[..., 1] * np.sin(poses[..., 2:3])) >= 0.0
+    front = np.where(ahead, distance, np.inf).min(-1)
+    return np.minimum(front - collision_range, distance.min(-1) - radius)

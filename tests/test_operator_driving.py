@@ -62,10 +62,13 @@ def test_expert_v2_passes_a_09_m_door_and_an_office_corridor(tmp_path, layout):
 
 def _stub_env(bounds=(-5.0, -5.0, 5.0, 5.0), beams: int = 181):
     arena = SimpleNamespace(bounds=bounds)
+    robot = SimpleNamespace(v_max=1.0, w_max=1.0, dt=0.1, radius=0.2)
     return SimpleNamespace(beam_angles=np.linspace(-math.pi / 2, math.pi / 2, beams),
                            num_robots=1, scenarios=[SimpleNamespace(arena=arena)],
                            config=SimpleNamespace(lidar=SimpleNamespace(max_range=10.0),
-                                                  robot=SimpleNamespace(w_max=1.0)))
+                                                  robot=robot,
+                                                  termination=SimpleNamespace(
+                                                      collision_range=0.35)))
 
 
 def _operator(**overrides) -> SimulatedOperator:
@@ -134,6 +137,10 @@ def test_new_driving_options_are_validated():
         SimulatedOperatorConfig(inflation=0.3, squeeze_inflation=0.3)
     with pytest.raises(ValueError, match="carve_margin"):
         SimulatedOperatorConfig(carve_margin=-0.1)
+    with pytest.raises(ValueError, match="guard_steps"):
+        SimulatedOperatorConfig(guard_steps=-1)
+    with pytest.raises(ValueError, match="guard_speeds"):
+        SimulatedOperatorConfig(guard_speeds=1)
 
 
 def test_sight_pursuit_takes_the_farthest_plan_point_it_can_reach_clear_of_a_corner():
@@ -190,3 +197,90 @@ def test_slow_clearance_slows_the_sight_pursuit_near_obstacles_only():
     assert speeds[0.0, -2.95] == speeds[0.7, -2.95] == pytest.approx(0.8)  # cruise speed
     assert speeds[0.0, 0.05] == pytest.approx(0.8)  # off: no slowing by the wall
     assert speeds[0.7, 0.05] == pytest.approx(0.8 * (0.5 - 0.3) / (0.7 - 0.3))  # 0.4 m/s
+
+
+def test_rollout_runs_the_commands_under_way_first_then_holds_each_candidate():
+    from hmrl.planning import rollout
+
+    # 0.1 s periods: first a turn in place of 1 rad/s (under way), then 1 m/s straight or a
+    # turn in place of -1 rad/s
+    poses = rollout(np.zeros(3), np.array([[0.0, 1.0]]), np.array([[1.0, 0.0], [0.0, -1.0]]),
+                    steps=2, dt=0.1)
+    assert poses.shape == (2, 2, 3)
+    np.testing.assert_allclose(poses[0, 0], [0.1 * math.cos(0.1), 0.1 * math.sin(0.1), 0.1])
+    np.testing.assert_allclose(poses[0, 1], [0.2 * math.cos(0.1), 0.2 * math.sin(0.1), 0.1])
+    np.testing.assert_allclose(poses[1], [[0.0, 0.0, 0.0], [0.0, 0.0, -0.1]], atol=1e-12)
+
+
+def test_collision_slack_counts_the_front_half_plane_at_the_collision_range_and_all_round_at_the_radius():
+    from hmrl.planning import collision_slack
+
+    facing_x = np.zeros(3)
+    ahead, behind, beside = [0.3, 0.0], [-0.3, 0.0], [0.0, 0.3]
+    assert collision_slack(facing_x, np.array([ahead]), 0.35, 0.2) == pytest.approx(-0.05)
+    assert collision_slack(facing_x, np.array([behind]), 0.35, 0.2) == pytest.approx(0.1)
+    assert collision_slack(facing_x, np.array([beside]), 0.35, 0.2) == pytest.approx(-0.05)
+    # turned round, the point behind is in front
+    turned = np.array([0.0, 0.0, math.pi])
+    assert collision_slack(turned, np.array([behind]), 0.35, 0.2) == pytest.approx(-0.05)
+    # the nearest of several, per pose; no points: unbounded
+    poses = np.stack((facing_x, turned))
+    points = np.array([[1.0, 0.0], [-0.5, 0.0], [-0.1, 0.25]])
+    np.testing.assert_allclose(collision_slack(poses, points, 0.35, 0.2),
+                               [min(0.65, math.hypot(0.1, 0.25) - 0.2),
+                                min(math.hypot(0.1, 0.25) - 0.35, math.hypot(0.1, 0.25) - 0.2)])
+    assert collision_slack(poses, np.zeros((0, 2)), 0.35, 0.2).tolist() == [math.inf] * 2
+
+
+def test_the_guard_keeps_a_safe_command_and_replaces_a_turn_into_a_jamb_beside_the_robot():
+    op = _operator(guard_steps=5)
+    res = 0.1
+    # a door jamb just passed: one obstacle cell left of the robot and a little behind it,
+    # 0.25 m from its centre (outside the lidar's front half-plane, clear of the 0.2 m disc)
+    op._hits[0][:] = False
+    jamb = (-0.05, 0.25)
+    op._hits[0][int((jamb[1] + 5.0) / res), int((jamb[0] + 5.0) / res)] = True
+    pose = np.zeros(3)
+    straight, right, left = np.array([0.5, 0.0]), np.array([0.0, -1.0]), np.array([0.0, 1.0])
+    stop = np.zeros(2)
+    np.testing.assert_array_equal(op._guard(0, pose, straight), straight)
+    np.testing.assert_array_equal(op._guard(0, pose, stop), stop)
+    np.testing.assert_array_equal(op._guard(0, pose, right), right)
+    # turning left brings the jamb into the front half-plane within 0.35 m: replaced by the
+    # nearest sample whose rollout keeps the rule
+    from hmrl.planning import collision_slack, rollout
+
+    chosen = op._guard(0, pose, left)
+    assert not np.array_equal(chosen, left)
+    points = op._obstacle_points(0, pose[:2], 1.0)
+    np.testing.assert_allclose(points, [[jamb[0], jamb[1]]], atol=1e-9)
+    slack = collision_slack(rollout(pose, np.zeros((0, 2)), chosen[None], 5, 0.1), points,
+                            0.35, 0.2)
+    assert slack.min() >= 0.0
+    assert collision_slack(rollout(pose, np.zeros((0, 2)), left[None], 5, 0.1), points,
+                           0.35, 0.2).min() < 0.0
+    # the commands under way count: after two queued left turns (0.2 rad) stopping leaves the
+    # jamb in the front half-plane, driving on takes the robot past it
+    op._queue[0, 0] = left
+    op._queue[0, 1] = left
+    assert not np.array_equal(op._guard(0, pose, stop), stop)
+    np.testing.assert_array_equal(op._guard(0, pose, straight), straight)
+
+
+def test_the_safety_median_reads_the_wall_not_the_noisiest_beam():
+    op = {m: _operator(safety_distance=0.7, stop_distance=0.45, safety_median=m) for m in (1, 5)}
+    ranges = np.full(len(op[1]._beam_angles), 1.0)  # a clear way: 1 m in every direction
+    spiky = ranges.copy()
+    spiky[[80, 95, 110]] = 0.3  # three single noisy beams 0.7 m short, inside the front cone
+    # raw: the shortest beam stops the robot; through the median the way is clear
+    assert op[1]._keep_clear(0.8, 0.0, spiky)[0] == 0.0
+    assert op[5]._keep_clear(0.8, 0.0, spiky) == (0.8, 0.0)
+    # a real obstacle (five neighbouring beams at 0.5 m, to the left) still slows and steers
+    # the filtered layer away, by as much as the raw layer on a clean scan
+    near = ranges.copy()
+    near[100:105] = 0.5
+    v, omega = op[5]._keep_clear(0.8, 0.0, near)
+    assert (v, omega) == pytest.approx(op[1]._keep_clear(0.8, 0.0, near))
+    assert v == pytest.approx(0.8 * (1 - (0.7 - 0.5) / (0.7 - 0.45))) and omega < 0
+    with pytest.raises(ValueError, match="safety_median"):
+        SimulatedOperatorConfig(safety_median=4)

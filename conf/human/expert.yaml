@@ -16,6 +16,7 @@ simulated:
   replan_every: 20
   safety_distance: 0.7     # m: slows and steers away when the front cone is closer (0 = off)
   stop_distance: 0.45      # m: full stop in front of an obstacle
+  safety_median: 1         # beams in a running median of the scan the safety layer reads (odd; 1 = raw)
   clearance_cost: 4.0      # paths keep away from walls: up to 5x cost per metre near them
   comfort_distance: 1.0    # m
   ltp_guidance: false      # picks local target points (HM-DRL; see human/ltp_guide)
@@ -42,3 +43,8 @@ simulated:
   slow_clearance: 0.0      # m: > 0 (sight): slower below this clearance, a quarter speed at inflation
   carve_margin: 0.0        # m: occupancy: a beam counts the cells it passed only up to this short of its return
   squeeze_inflation: 0.0   # m: > 0: replan at this smaller inflation when no way is left at inflation
+  guard_steps: 0           # > 0: velocity guard: roll out each command this many periods, keep the collision rule on the map (0 = off)
+  guard_margin: 0.0        # m: slack to the collision rule the guard asks of the pursuit's command
+  guard_speeds: 6          # guard samples of v over [0, v_max]
+  guard_turns: 11          # guard samples of omega over [-w_max, w_max]
+  guard_creep: 0.0         # m/s: the guard's rollout drives at least this fast (the action noise's forward creep)

@@ -383,6 +383,12 @@ class LidarNavEnv(EnvBase):
         return self._beam_angles.copy()
 
     @property
+    def pending_commands(self) -> np.ndarray:
+        """Commands sent but not yet executed (the latency queue), oldest first: ``[N,
+        latency_steps, 2]`` (v m/s, omega rad/s)."""
+        return self._queue.copy()
+
+    @property
     def step_count(self) -> np.ndarray:
         """Steps taken in the current episode, per robot ``[N]``."""
         return self._steps.copy()

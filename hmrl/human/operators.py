@@ -17,7 +17,7 @@ import torch
 from tensordict import TensorDictBase
 
 from hmrl.geometry import wrap_angle
-from hmrl.planning import cost_to_go, obstacle_distance
+from hmrl.planning import collision_slack, cost_to_go, obstacle_distance, rollout
 
 __all__ = [
     "NullOperator",
@@ -94,6 +94,12 @@ class SimulatedOperatorConfig:
     operator's target). ``safety_distance`` > 0 adds what a person watching the scan does
     anyway: slow down when the front cone (+-45 deg) is closer than it (full stop at
     ``stop_distance``) and steer away from the nearest return within it (m, robot frame).
+    ``safety_median``: the safety layer reads the scan through a running median over this
+    many neighbouring beams (odd; 1: the raw scan). The lidar's range noise (std 0.1 m,
+    clipped at 0.2 m) makes the raw minimum over the cone's 90 beams fall up to 0.2 m short of
+    the nearest wall, so the raw layer stops a robot whose way is clear, and its steer-away
+    can cancel the plan's turn (a stopped robot, which the action noise creeps forward); a
+    person watching the scan sees the wall, not its noisiest beam.
     ``clearance_cost`` > 0 makes paths keep their distance: a cell closer to an obstacle than
     ``comfort_distance`` (m) costs up to ``1 + clearance_cost`` per metre (people do not
     brush walls; shortest paths do). ``ltp_guidance``: every ``ltp_decision_every`` steps the
@@ -202,8 +208,25 @@ class SimulatedOperatorConfig:
     join_distance: float = 0.0
     slow_clearance: float = 0.0
     squeeze_inflation: float = 0.0
+    guard_steps: int = 0
+    guard_margin: float = 0.0
+    guard_speeds: int = 6
+    guard_turns: int = 11
+    guard_creep: float = 0.0
+    safety_median: int = 1
 
     def __post_init__(self) -> None:
+        if not isinstance(self.guard_steps, int) or self.guard_steps < 0:
+            raise ValueError(f"guard_steps must be an int >= 0 (0: off), got {self.guard_steps!r}")
+        if not isinstance(self.safety_median, int) or self.safety_median < 1 \
+                or self.safety_median % 2 == 0:
+            raise ValueError(f"safety_median must be an odd int >= 1 (1: raw scan), got "
+                             f"{self.safety_median!r}")
+        if self.guard_creep < 0:
+            raise ValueError(f"guard_creep must be >= 0 m/s, got {self.guard_creep}")
+        if self.guard_speeds < 2 or self.guard_turns < 3:
+            raise ValueError("guard_speeds must be >= 2 and guard_turns >= 3, got "
+                             f"{self.guard_speeds}, {self.guard_turns}")
         if self.pursuit not in ("chord", "sight"):
             raise ValueError(f"pursuit must be chord or sight, got {self.pursuit!r}")
         if self.map_update not in ("hits", "occupancy"):
@@ -290,6 +313,7 @@ class SimulatedOperator:
         n = env.num_robots
         self._fields: list[np.ndarray | None] = [None] * n
         self._true_fields: list[np.ndarray | None] = [None] * n  # LTP guidance
+        self._true_obstacles: list[np.ndarray | None] = [None] * n  # guard, true map
         self._grids: list[tuple[np.ndarray, tuple[float, float]] | None] = [None] * n
         self._clearances: list[np.ndarray | None] = [None] * n  # m, of the plan's map
         self._hits: list[np.ndarray | None] = [None] * n  # obstacle cells (sensor map)
@@ -311,6 +335,7 @@ class SimulatedOperator:
         for i in robots:
             self._fields[int(i)] = None
             self._true_fields[int(i)] = None
+            self._true_obstacles[int(i)] = None
             if self.config.map == "sensor":
                 self._grids[int(i)] = self._grid_of(int(i), fresh=True)
         self._bout[robots] = 0
@@ -332,6 +357,8 @@ class SimulatedOperator:
 
     def load_state_dict(self, state: dict) -> None:
         self.rng.bit_generator.state = state["rng"]
+        if hasattr(self, "env"):  # a cache of the true map, rebuilt for the restored episodes
+            self._true_obstacles = [None] * self.env.num_robots
         for k in self._STATE:
             if k in state:
                 setattr(self, k, copy.deepcopy(state[k]))
@@ -480,12 +507,77 @@ class SimulatedOperator:
         if ranges is not None and self.config.safety_distance > 0:
             v, omega = self._keep_clear(v, omega, ranges)
         robot = self.env.config.robot
-        return np.array([min(max(v, 0.0), robot.v_max), float(np.clip(omega, -robot.w_max,
-                                                                      robot.w_max))])
+        command = np.array([min(max(v, 0.0), robot.v_max),
+                            float(np.clip(omega, -robot.w_max, robot.w_max))])
+        if self.config.guard_steps > 0:
+            command = self._guard(i, pose, command)
+        return command
+
+    def _guard(self, i: int, pose: np.ndarray, command: np.ndarray) -> np.ndarray:
+        """The velocity guard of ``guard_steps`` (see the config): ``command`` (v m/s, omega
+        rad/s) if its rollout keeps ``guard_margin`` of slack to the collision rule, else the
+        nearest admissible sample, else the sample that keeps it longest."""
+        cfg, robot = self.config, self.env.config.robot
+        speeds = np.linspace(0.0, robot.v_max, cfg.guard_speeds)
+        turns = np.linspace(-robot.w_max, robot.w_max, cfg.guard_turns)
+        samples = np.stack(np.meshgrid(speeds, turns, indexing="ij"), -1).reshape(-1, 2)
+        candidates = np.concatenate((command[None], samples))
+        prefix = self._under_way(i)
+        reach = (len(prefix) + cfg.guard_steps) * robot.dt * robot.v_max \
+            + self.env.config.termination.collision_range + cfg.guard_margin
+        points = self._obstacle_points(i, pose[:2], reach)
+        creep = np.array([cfg.guard_creep, -np.inf])  # the speed floor of the rollout
+        poses = rollout(pose, np.maximum(prefix, creep), np.maximum(candidates, creep),
+                        cfg.guard_steps, robot.dt)
+        slack = collision_slack(poses, points, self.env.config.termination.collision_range,
+                                robot.radius)  # [A, guard_steps]
+        short = slack < cfg.guard_margin
+        admissible = ~short.any(-1)
+        if admissible[0]:
+            return command
+        if not admissible.any():  # the longest way before the rule breaks, then the most room
+            safe_steps = np.where(short.any(-1), short.argmax(-1), cfg.guard_steps)
+            best = np.flatnonzero(safe_steps == safe_steps.max())
+            return candidates[int(best[np.argmax(slack[best, -1])])]
+        gap = ((candidates[:, 0] - command[0]) / robot.v_max) ** 2 \
+            + ((candidates[:, 1] - command[1]) / robot.w_max) ** 2
+        return candidates[int(np.argmin(np.where(admissible, gap, np.inf)))]
+
+    def _under_way(self, i: int) -> np.ndarray:
+        """Commands robot i will execute before the one decided now, oldest first ``[P, 2]``
+        (v m/s, omega rad/s): the env's latency queue, then the operator's own reaction queue
+        (its decisions not yet sent; :meth:`command` has moved it on by this step)."""
+        pending = getattr(self.env, "pending_commands", None)
+        env_queue = np.zeros((0, 2)) if pending is None else pending[i]
+        return np.concatenate((env_queue, self._queue[i, :-1]))
+
+    def _obstacle_points(self, i: int, xy: np.ndarray, reach: float) -> np.ndarray:
+        """Centres (world frame, m) ``[M, 2]`` of the obstacle cells of robot i's map within
+        ``reach`` m of ``xy`` (a square window): the sensor map's occupied cells, or with
+        ``map: true`` the cells whose centre lies within half a cell diagonal of an obstacle."""
+        cfg, res = self.config, self.config.resolution
+        if cfg.map == "sensor":
+            grid = self._hits[i]
+        else:
+            if self._true_obstacles[i] is None:
+                clearance, _ = self._true_clearance(i)
+                self._true_obstacles[i] = clearance <= 0.5 * math.sqrt(2.0) * res
+            grid = self._true_obstacles[i]
+        xmin, ymin = self.env.scenarios[i].arena.bounds[:2]
+        k = int(math.ceil(reach / res)) + 1
+        r, c = int((xy[1] - ymin) / res), int((xy[0] - xmin) / res)
+        r0, c0 = max(0, r - k), max(0, c - k)
+        rows, cols = np.nonzero(grid[r0:r + k + 1, c0:c + k + 1])
+        return np.stack((xmin + (cols + c0 + 0.5) * res, ymin + (rows + r0 + 0.5) * res), -1)
 
     def _keep_clear(self, v: float, omega: float, ranges: np.ndarray) -> tuple[float, float]:
-        """Slow down for, and turn away from, returns in the front cone (robot frame)."""
+        """Slow down for, and turn away from, returns in the front cone (robot frame), on the
+        scan through the ``safety_median`` filter."""
         cfg = self.config
+        if cfg.safety_median > 1:
+            from scipy.ndimage import median_filter
+
+            ranges = median_filter(ranges, size=cfg.safety_median, mode="nearest")
         front = np.abs(self._beam_angles) <= math.pi / 4
         k = int(np.argmin(np.where(front, ranges, np.inf)))
         nearest, bearing = float(ranges[k]), float(self._beam_angles[k])
