@@ -212,7 +212,7 @@ def test_rollout_runs_the_commands_under_way_first_then_holds_each_candidate():
     np.testing.assert_allclose(poses[1], [[0.0, 0.0, 0.0], [0.0, 0.0, -0.1]], atol=1e-12)
 
 
-def test_collision_slack_counts_the_front_half_plane_at_the_collision_range_and_all_round_at_the_radius():
+def test_collision_slack_is_the_front_half_plane_at_the_range_and_all_round_at_the_radius():
     from hmrl.planning import collision_slack
 
     facing_x = np.zeros(3)
