@@ -284,3 +284,18 @@ def test_the_safety_median_reads_the_wall_not_the_noisiest_beam():
     assert v == pytest.approx(0.8 * (1 - (0.7 - 0.5) / (0.7 - 0.45))) and omega < 0
     with pytest.raises(ValueError, match="safety_median"):
         SimulatedOperatorConfig(safety_median=4)
+
+
+@pytest.mark.parametrize("stop_turn", ["add", "away"])
+def test_stop_turn_away_keeps_turning_when_the_plan_turns_towards_the_obstacle(stop_turn):
+    op = _operator(safety_distance=0.7, stop_distance=0.45, stop_turn=stop_turn)
+    ranges = np.full(len(op._beam_angles), 2.0)
+    ranges[120:125] = 0.4  # a jamb 0.4 m away, 30-34 deg to the left: inside the stop distance
+    # the plan turns left, towards it, in place
+    v, omega = op._keep_clear(0.0, 1.0, ranges)
+    assert v == 0.0
+    # add: the plan's +1 rad/s and the full turn away cancel, the robot stands still
+    assert omega == (pytest.approx(0.0) if stop_turn == "add" else -1.0)
+    # short of the stop distance (closeness 0.4) both slow down and add part of the turn away
+    ranges[120:125] = 0.6
+    assert op._keep_clear(0.8, 1.0, ranges) == pytest.approx((0.8 * 0.6, 1.0 - 0.4))

@@ -17,6 +17,7 @@ simulated:
   safety_distance: 0.7     # m: slows and steers away when the front cone is closer (0 = off)
   stop_distance: 0.45      # m: full stop in front of an obstacle
   safety_median: 1         # beams in a running median of the scan the safety layer reads (odd; 1 = raw)
+  stop_turn: add           # once stopped by the safety layer: add (the plan's turn + a turn away) | away (only the turn away)
   clearance_cost: 4.0      # paths keep away from walls: up to 5x cost per metre near them
   comfort_distance: 1.0    # m
   ltp_guidance: false      # picks local target points (HM-DRL; see human/ltp_guide)

@@ -100,6 +100,11 @@ class SimulatedOperatorConfig:
     the nearest wall, so the raw layer stops a robot whose way is clear, and its steer-away
     can cancel the plan's turn (a stopped robot, which the action noise creeps forward); a
     person watching the scan sees the wall, not its noisiest beam.
+    ``stop_turn``: what the safety layer does with the plan's turn once it has stopped the
+    robot (nearest return closer than ``stop_distance``): ``add`` (the plan's turn plus a
+    full turn away from the return: when the plan turns towards the return the two cancel,
+    and the robot stands still while the action noise, clipped at v >= 0, creeps it into the
+    obstacle) or ``away`` (a full turn away from the return alone, until the way is clear).
     ``clearance_cost`` > 0 makes paths keep their distance: a cell closer to an obstacle than
     ``comfort_distance`` (m) costs up to ``1 + clearance_cost`` per metre (people do not
     brush walls; shortest paths do). ``ltp_guidance``: every ``ltp_decision_every`` steps the
@@ -214,6 +219,7 @@ class SimulatedOperatorConfig:
     guard_turns: int = 11
     guard_creep: float = 0.0
     safety_median: int = 1
+    stop_turn: str = "add"
 
     def __post_init__(self) -> None:
         if not isinstance(self.guard_steps, int) or self.guard_steps < 0:
@@ -222,6 +228,8 @@ class SimulatedOperatorConfig:
                 or self.safety_median % 2 == 0:
             raise ValueError(f"safety_median must be an odd int >= 1 (1: raw scan), got "
                              f"{self.safety_median!r}")
+        if self.stop_turn not in ("add", "away"):
+            raise ValueError(f"stop_turn must be add or away, got {self.stop_turn!r}")
         if self.guard_creep < 0:
             raise ValueError(f"guard_creep must be >= 0 m/s, got {self.guard_creep}")
         if self.guard_speeds < 2 or self.guard_turns < 3:
@@ -587,7 +595,10 @@ class SimulatedOperator:
         v *= max(0.0, 1.0 - closeness)
         # steer away from the nearest return; dead ahead: keep the plan's turn direction
         away = -math.copysign(1.0, bearing) if abs(bearing) > 0.05 else math.copysign(1.0, omega)
-        omega = omega + away * self.env.config.robot.w_max * min(1.0, closeness)
+        w_max = self.env.config.robot.w_max
+        if cfg.stop_turn == "away" and closeness >= 1.0:  # stopped: turn away, nothing else
+            return v, away * w_max
+        omega = omega + away * w_max * min(1.0, closeness)
         return v, omega
 
     def _pursuit(self, i: int, pose: np.ndarray) -> tuple[float, float]:
