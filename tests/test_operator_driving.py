@@ -1,5 +1,6 @@
 """The simulated operator's driving in narrow spaces (issue 14): the occupancy-grid sensor
-map, the sight pursuit, and whole episodes through a 0.9 m door and an office corridor."""
+map, the sight pursuit, the safety layer's median and stop turn, the velocity guard, and
+whole episodes through a 0.9 m door and an office corridor."""
 
 from __future__ import annotations
 
@@ -47,11 +48,12 @@ def _episode(tmp_path, text: str, preset: str, seed: int) -> dict:
     return run_episode(cfg, None)
 
 
+@pytest.mark.parametrize("preset", ["expert_v2", "expert_v3"])
 @pytest.mark.parametrize("layout", ["door", "office"])
-def test_expert_v2_passes_a_09_m_door_and_an_office_corridor(tmp_path, layout):
+def test_expert_v2_and_v3_pass_a_09_m_door_and_an_office_corridor(tmp_path, layout, preset):
     text = DOOR_MAP if layout == "door" else OFFICE_MAP
     for seed in range(3):  # env noise and operator noise differ per seed
-        out = _episode(tmp_path, text, "expert_v2", seed)
+        out = _episode(tmp_path, text, preset, seed)
         assert out["outcome"] == "success", (layout, seed, out["outcome"], out["steps"])
         # it went through the door(s), not round: the path crosses the wall line in the door
         xy = out["poses"][:, :2]
