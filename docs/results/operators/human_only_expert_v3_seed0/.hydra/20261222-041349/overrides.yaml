@@ -1,8 +1,0 @@
-- experiment=human_only
-- human=expert_v3
-- bench.families=[standard,trap_field,cul_de_sac,rooms,office,clutter,maze]
-- bench.episodes=100
-- bench.epochs=2
-- bench.trajectories=0
-- seed=0
-- bench.label=human_only_expert_v3
