@@ -73,6 +73,9 @@ def test_latency_delays_commands(open_arena):
     env = fixed_env(open_arena, (0.0, 0.0, 0.0), (20.0, 20.0), latency=2)
     x = drive(env, (1.0, 0.0), 5)["pose"][0, :, 0].numpy()
     np.testing.assert_allclose(x, [0.0, 0.0, 0.1, 0.2, 0.3], atol=1e-6)
+    # the two commands sent last wait in the queue, oldest first (physical v m/s, omega rad/s)
+    np.testing.assert_allclose(env.pending_commands, [[[1.0, 0.0], [1.0, 0.0]]])
+    assert env.pending_commands is not env.pending_commands  # a copy, not the env's own queue
 
 
 def test_lidar_against_wall_is_analytic():
