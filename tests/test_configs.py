@@ -28,6 +28,21 @@ def test_every_env_config_composes_and_builds(name):
     env.close()
 
 
+@pytest.mark.parametrize("name", ["expert_v3", "paper_human_v3", "novice_v3"])
+def test_the_v3_presets_compose_on_expert_v3s_driving(name):
+    from hmrl.experiment import compose as compose_run
+
+    simulated = compose_run([f"human={name}"]).human.simulated
+    assert (simulated.safety_median, simulated.stop_turn) == (5, "away")
+    assert (simulated.map_update, simulated.pursuit, simulated.inflation) == (
+        "occupancy", "sight", 0.35)
+    # the human limits of each preset on top
+    limits = {"expert_v3": (2, 0.05, 0.0), "paper_human_v3": (5, 0.1, 0.025),
+              "novice_v3": (5, 0.15, 0.0)}
+    assert (simulated.reaction_steps, simulated.command_noise,
+            simulated.lapse_probability) == limits[name]
+
+
 def test_long_range_overrides_only_the_distance():
     cfg = compose_env("env=long_range")
     assert cfg.scenario.min_start_goal_distance == 6.0
