@@ -69,3 +69,19 @@ def test_detector_rejects_bad_parameters():
         LocalOptimumDetector(window=0)
     with pytest.raises(ValueError):
         LocalOptimumDetector(min_displacement=0.0)
+
+
+def test_window_state_round_trips_through_state_dict(open_arena):
+    # the window is written through numpy views: state_dict must see every write
+    env = stacked(open_arena, n=2, window=5)
+    _, td = run(env, (-1.0, 1.0), 3)
+    state = env.transform.state_dict()
+    count = [v for k, v in state.items() if k.endswith("_count")][0]
+    assert count.tolist() == [3, 3]
+    resumed = stacked(open_arena, n=2, window=5)
+    resumed.reset()
+    resumed.transform.load_state_dict(state)
+    flags_a, _ = run(env, (-1.0, 1.0), 4, td)
+    flags_b, _ = run(resumed, (-1.0, 1.0), 4, td.clone())
+    assert flags_a.tolist() == flags_b.tolist()
+    assert flags_a[0].tolist() == [False, True, True, True]  # stuck once 5 steps are seen

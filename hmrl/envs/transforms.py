@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+import numpy as np
 import torch
 from tensordict import NestedKey, TensorDictBase
 from torchrl.data import Categorical, Composite
@@ -39,6 +40,11 @@ class LocalOptimumDetector(ResizingBuffers, Transform):
     Reads the world-frame position ``pose_key[..., :2]`` and writes a bool ``[*batch, 1]``
     under ``out_key``. The first ``window`` steps of an episode are never stuck. Applied at
     reset too (partial resets clear only the robots that reset).
+
+    The window lives in two CPU buffers (in ``state_dict``) and is updated through numpy
+    views of them: a step is a handful of numpy calls instead of some twenty torch calls,
+    whose per-call overhead dominated at small batches (docs/performance.md). The
+    displacement is computed in float64 from the float32 positions.
     """
 
     def __init__(self, window: int = 50, min_displacement: float = 0.2,
@@ -52,18 +58,32 @@ class LocalOptimumDetector(ResizingBuffers, Transform):
         self.register_buffer("_history", torch.zeros(0, window + 1, 2))
         self.register_buffer("_count", torch.zeros(0, dtype=torch.int64))
 
+    def _views(self) -> tuple[np.ndarray, np.ndarray]:
+        """numpy views of the buffers, flattened over the batch: ``[M, window + 1, 2]``
+        positions and ``[M]`` counts. Writes through them are writes to the buffers."""
+        if self._history.device.type != "cpu" or self._count.device.type != "cpu":
+            raise RuntimeError("LocalOptimumDetector keeps its window on the CPU; got buffers "
+                               f"on {self._history.device}")
+        if not self._history.is_contiguous():  # a view must not silently be a copy
+            self._history = self._history.contiguous()
+        return (self._history.numpy().reshape(-1, self.window + 1, 2),
+                self._count.numpy().reshape(-1))
+
     def _reset(self, tensordict: TensorDictBase, tensordict_reset: TensorDictBase
                ) -> TensorDictBase:
         xy = tensordict_reset.get(self.in_keys[0])[..., :2]
         batch = xy.shape[:-1]
         if self._history.shape[:-2] != batch:
-            self._history = xy.unsqueeze(-2).expand(*batch, self.window + 1, 2).clone()
-            self._count = torch.zeros(batch, dtype=torch.int64, device=xy.device)
+            self._history = xy.detach().cpu().float().unsqueeze(-2).expand(
+                *batch, self.window + 1, 2).clone()
+            self._count = torch.zeros(batch, dtype=torch.int64)
         mask = tensordict.get("_reset", None) if tensordict is not None else None
         mask = torch.ones(batch, dtype=torch.bool) if mask is None else mask.reshape(batch)
-        self._history[mask] = xy[mask].unsqueeze(-2)
-        self._count[mask] = 0
-        tensordict_reset.set(self.out_keys[0], self._stuck().unsqueeze(-1))
+        history, count = self._views()
+        rows = mask.reshape(-1).cpu().numpy()
+        history[rows] = _positions(xy)[rows, None]
+        count[rows] = 0
+        tensordict_reset.set(self.out_keys[0], self._stuck(xy))
         return tensordict_reset
 
     def _step(self, tensordict: TensorDictBase, next_tensordict: TensorDictBase
@@ -71,20 +91,21 @@ class LocalOptimumDetector(ResizingBuffers, Transform):
         if not self._count.numel():
             raise RuntimeError("LocalOptimumDetector: reset the environment before stepping")
         xy = next_tensordict.get(self.in_keys[0])[..., :2]
-        self._count += 1
-        slot = self._count % (self.window + 1)
-        self._history.scatter_(-2, slot[..., None, None].expand(*slot.shape, 1, 2),
-                               xy.unsqueeze(-2).to(self._history.dtype))
-        next_tensordict.set(self.out_keys[0], self._stuck().unsqueeze(-1))
+        history, count = self._views()
+        count += 1
+        history[np.arange(len(count)), count % (self.window + 1)] = _positions(xy)
+        next_tensordict.set(self.out_keys[0], self._stuck(xy))
         return next_tensordict
 
-    def _stuck(self) -> torch.Tensor:
-        now = torch.gather(self._history, -2, (self._count % (self.window + 1))[..., None, None]
-                           .expand(*self._count.shape, 1, 2)).squeeze(-2)
-        then = torch.gather(self._history, -2, ((self._count + 1) % (self.window + 1))
-                            [..., None, None].expand(*self._count.shape, 1, 2)).squeeze(-2)
-        moved = torch.linalg.vector_norm(now - then, dim=-1)
-        return (self._count >= self.window) & (moved < self.min_displacement)
+    def _stuck(self, xy: torch.Tensor) -> torch.Tensor:
+        """The flag ``[*batch, 1]`` (on ``xy``'s device) from the window as it is now."""
+        history, count = self._views()
+        rows, size = np.arange(len(count)), self.window + 1
+        now = history[rows, count % size].astype(np.float64)
+        then = history[rows, (count + 1) % size].astype(np.float64)
+        moved = np.hypot(now[:, 0] - then[:, 0], now[:, 1] - then[:, 1])
+        stuck = (count >= self.window) & (moved < self.min_displacement)
+        return torch.from_numpy(stuck).reshape(*xy.shape[:-1], 1).to(xy.device)
 
     def transform_observation_spec(self, observation_spec: Composite) -> Composite:
         shape = (*observation_spec.shape, 1)
@@ -94,6 +115,11 @@ class LocalOptimumDetector(ResizingBuffers, Transform):
 
     def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
         raise RuntimeError("LocalOptimumDetector is stateful and works only inside an env")
+
+
+def _positions(xy: torch.Tensor) -> np.ndarray:
+    """``xy`` [*batch, 2] as a float32 ``[M, 2]`` numpy array (the buffer's dtype)."""
+    return xy.detach().reshape(-1, 2).to("cpu", torch.float32).numpy()
 
 
 #: ``("info", "family")`` codes: the index of a scenario's family in this tuple (-1: unknown)
