@@ -56,8 +56,9 @@ def state_digest(digest, state) -> None:
 
 
 def stack_digest(overrides: list[str], steps: int, robots: int, phase: str,
-                 checkpoint: str | Path | None) -> tuple[str, int]:
-    """(hex digest, episodes finished) of ``steps`` collector-style steps."""
+                 checkpoint: str | Path | None) -> tuple[str, int, int]:
+    """(hex digest, episodes finished, robot-steps flagged stuck) of ``steps``
+    collector-style steps (the stuck count shows whether the local-optimum rule fired)."""
     from torchrl.envs.utils import ExplorationType, set_exploration_type
 
     from hmrl.experiment import compose, make_stack
@@ -69,7 +70,7 @@ def stack_digest(overrides: list[str], steps: int, robots: int, phase: str,
                                                                         or DEFAULT_ACTOR)
     policy = stack.policy(machine)
     digest = hashlib.sha256()
-    episodes = 0
+    episodes = stuck = 0
     with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
         td = stack.env.reset()
         update_digest(digest, td)
@@ -78,9 +79,11 @@ def stack_digest(overrides: list[str], steps: int, robots: int, phase: str,
             out, td = stack.env.step_and_maybe_reset(td)
             update_digest(digest, out)
             episodes += int(out["next", "done"].sum())
+            if ("info", "stuck") in out["next"].keys(include_nested=True):
+                stuck += int(out["next", "info", "stuck"].sum())
     state_digest(digest, stack.state_dict())
     stack.close()
-    return digest.hexdigest(), episodes
+    return digest.hexdigest(), episodes, stuck
 
 
 def main() -> None:
@@ -93,10 +96,10 @@ def main() -> None:
     parser.add_argument("overrides", nargs="*", help="Hydra overrides of the run config")
     args = parser.parse_args()
     torch.set_num_threads(1)
-    hexdigest, episodes = stack_digest(args.overrides, args.steps, args.robots, args.phase,
+    hexdigest, episodes, stuck = stack_digest(args.overrides, args.steps, args.robots, args.phase,
                                        args.checkpoint)
     print(f"{hexdigest}  steps={args.steps} robots={args.robots} phase={args.phase} "
-          f"episodes={episodes} {' '.join(args.overrides)}")
+          f"episodes={episodes} stuck={stuck} {' '.join(args.overrides)}")
 
 
 if __name__ == "__main__":

@@ -32,3 +32,18 @@ def test_bench_writes_per_family_evaluations_table_and_figures(tmp_path):
     records = load_evaluations(tmp_path)
     assert {(r.label, r.seed, r.arena) for r in records} == {
         ("gap", 0, "cul_de_sac"), ("gap", 0, "maps_my_maps")}
+
+
+def test_stack_digest_repeats_and_sees_a_changed_result():
+    # scripts/stack_digest.py is the proof that a refactor is result-neutral: it must give the
+    # same digest twice and a different one when any output changes
+    from .conftest import load_script
+
+    digest = load_script("stack_digest").stack_digest
+    args = dict(steps=30, robots=2, phase="eval", checkpoint=None)
+    first, episodes, stuck = digest(["experiment=basic_drl"], **args)
+    again, _, _ = digest(["experiment=basic_drl"], **args)
+    changed, _, _ = digest(["experiment=basic_drl", "env.noise.range_std=0.11"], **args)
+    assert first == again and len(first) == 64
+    assert changed != first
+    assert episodes >= 0 and 0 <= stuck <= 60
