@@ -11,7 +11,14 @@ three alike), it measures:
 It prints the medians over rounds and the median per-round ratio to ``cast``.
 
 Run: ``python scripts/bench_env.py [--robots 1 16 64] [--rounds 7] [--seconds 0.5] [--seed 0]
-[--breakdown]``.
+[--breakdown] [--transforms]``.
+
+``--transforms`` also prints, at each N, the cost of each standard transform: the base env,
+then ``TransformedEnv`` with an empty ``Compose``, with ``nav_observation``, with the
+``LocalOptimumDetector``, and with both (the standard stack), ms per step, interleaved rounds;
+with ``--against DIR`` also the standard stack built from the transforms module of another
+checkout (``DIR/hmrl/envs/transforms.py``, e.g. a git worktree of an older commit), in the same
+rounds, so a change to the transforms is timed against its predecessor in one process.
 """
 
 from __future__ import annotations
@@ -126,6 +133,58 @@ def breakdown(n: int, config, seed: int, seconds: float) -> str:
     return f"N={n}: {1e3 * wall / steps0:.2f} ms/step = {cells}"
 
 
+def _transforms_module(checkout: str):
+    """``hmrl/envs/transforms.py`` of another checkout, loaded under a private name."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(checkout) / "hmrl" / "envs" / "transforms.py"
+    if not path.is_file():
+        raise SystemExit(f"--against: no {path}")
+    spec = importlib.util.spec_from_file_location("_against_transforms", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def transform_costs(n: int, config, seed: int, rounds: int, seconds: float,
+                    against: str | None = None) -> str:
+    """Median ms per step of the base env and of TransformedEnv with each standard part."""
+    from torchrl.envs import Compose, TransformedEnv
+
+    from hmrl.envs import LidarNavEnv, LocalOptimumDetector, nav_observation
+
+    lo = config.local_optimum
+    parts = {
+        "base": lambda: [],
+        "empty Compose": lambda: [],
+        "+ nav_observation": lambda: [nav_observation()],
+        "+ LocalOptimumDetector": lambda: [LocalOptimumDetector(lo.window, lo.min_displacement)],
+        "standard stack": lambda: [nav_observation(),
+                                   LocalOptimumDetector(lo.window, lo.min_displacement)],
+    }
+    if against:
+        other = _transforms_module(against)
+        parts["standard stack of --against"] = lambda: [
+            other.nav_observation(), other.LocalOptimumDetector(lo.window, lo.min_displacement)]
+    steppers = {}
+    for name, make in parts.items():
+        env = LidarNavEnv(n, config, seed=seed)
+        if name != "base":
+            env = TransformedEnv(env, Compose(*make()))
+        steppers[name] = Stepper(env, seed)
+    times: dict[str, list[float]] = {name: [] for name in parts}
+    for _ in range(rounds):
+        for name, stepper in steppers.items():
+            times[name].append(1e3 * n / stepper.rate(seconds))
+    for stepper in steppers.values():
+        stepper.env.close()
+    base = statistics.median(times["base"])
+    cells = ", ".join(f"{name} {statistics.median(t):.3f}" + ("" if name == "base" else
+                      f" (+{statistics.median(t) - base:.3f})") for name, t in times.items())
+    return f"N={n} (ms/step): {cells}"
+
+
 def main() -> None:
     from hmrl.envs import EnvConfig, LidarConfig, LidarNavEnv, make_env
 
@@ -137,6 +196,10 @@ def main() -> None:
     parser.add_argument("--beams", type=int, default=180)
     parser.add_argument("--breakdown", action="store_true",
                         help="also print where a step's time goes (instrumented run)")
+    parser.add_argument("--transforms", action="store_true",
+                        help="also print the cost of each standard transform")
+    parser.add_argument("--against", metavar="DIR", default=None,
+                        help="with --transforms: also the standard stack of another checkout")
     args = parser.parse_args()
     config = EnvConfig(lidar=LidarConfig(num_beams=args.beams))
 
@@ -160,6 +223,11 @@ def main() -> None:
               f"{ratio_obs:>6.2f} {base.episodes:>9}")
         base.env.close()
         full.env.close()
+    if args.transforms:
+        print("time per step, each standard transform added (interleaved rounds, medians):")
+        for n in args.robots:
+            print("  " + transform_costs(n, config, args.seed, args.rounds, args.seconds,
+                                         args.against))
     if args.breakdown:
         print("time per step, base env, random actions (instrumented, 3 s):")
         for n in args.robots:
