@@ -41,10 +41,11 @@ class LocalOptimumDetector(ResizingBuffers, Transform):
     under ``out_key``. The first ``window`` steps of an episode are never stuck. Applied at
     reset too (partial resets clear only the robots that reset).
 
-    The window lives in two CPU buffers (in ``state_dict``) and is updated through numpy
-    views of them: a step is a handful of numpy calls instead of some twenty torch calls,
-    whose per-call overhead dominated at small batches (docs/performance.md). The
-    displacement is computed in float64 from the float32 positions.
+    The window lives in two CPU buffers (in ``state_dict``; moved back to the CPU if the
+    module is moved) and is updated through numpy views of them: a step is a handful of
+    numpy calls instead of some twenty torch calls, whose per-call overhead dominated at
+    small batches (docs/performance.md). The displacement is computed in float64 from the
+    float32 positions.
     """
 
     def __init__(self, window: int = 50, min_displacement: float = 0.2,
@@ -61,9 +62,10 @@ class LocalOptimumDetector(ResizingBuffers, Transform):
     def _views(self) -> tuple[np.ndarray, np.ndarray]:
         """numpy views of the buffers, flattened over the batch: ``[M, window + 1, 2]``
         positions and ``[M]`` counts. Writes through them are writes to the buffers."""
-        if self._history.device.type != "cpu" or self._count.device.type != "cpu":
-            raise RuntimeError("LocalOptimumDetector keeps its window on the CPU; got buffers "
-                               f"on {self._history.device}")
+        if self._history.device.type != "cpu":  # moved with its env: the window stays here
+            self._history = self._history.cpu()
+        if self._count.device.type != "cpu":
+            self._count = self._count.cpu()
         if not self._history.is_contiguous():  # a view must not silently be a copy
             self._history = self._history.contiguous()
         return (self._history.numpy().reshape(-1, self.window + 1, 2),
