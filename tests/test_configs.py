@@ -43,6 +43,23 @@ def test_the_v3_presets_compose_on_expert_v3s_driving(name):
             simulated.lapse_probability) == limits[name]
 
 
+@pytest.mark.parametrize("preset, limits", [("paper_human", (5, 0.1, 0.01, 0.8)),
+                                             ("novice", (5, 0.15, 0.0, 0.6))])
+def test_the_30k_recipe_with_another_preset_changes_only_the_operator(preset, limits):
+    from hmrl.experiment import compose as compose_run
+
+    expert = compose_run(["experiment=hmcdm_nstep_30k"])
+    other = compose_run([f"experiment=hmcdm_{preset}_nstep_30k"])
+    simulated = other.human.simulated
+    assert (simulated.reaction_steps, simulated.command_noise, simulated.lapse_probability,
+            simulated.cruise_speed) == limits
+    # the recipe's own operator settings survive the preset override
+    assert (simulated.takeover_budget, simulated.danger_distance) == (0.2, 0.7)
+    assert to_dict(other.algo) == to_dict(expert.algo)
+    assert to_dict(other.train) == to_dict(expert.train)
+    assert to_dict(other.env) == to_dict(expert.env)
+
+
 def test_long_range_overrides_only_the_distance():
     cfg = compose_env("env=long_range")
     assert cfg.scenario.min_start_goal_distance == 6.0
