@@ -57,7 +57,7 @@ def main() -> None:
     batches = [random_batch(args.batch, gen) for _ in range(16)]
     env = make_env(args.robots, seed=args.seed)
     world = env.base_env.world
-    state = {"td": env.reset(), "updates": 0}
+    state = {"td": env.reset()}
 
     def env_steps(count: int) -> None:
         """``count`` collector-style steps, the actor choosing the actions."""
