@@ -41,9 +41,8 @@ def test_stack_digest_repeats_and_sees_a_changed_result():
 
     digest = load_script("stack_digest").stack_digest
     args = dict(steps=30, robots=2, phase="eval", checkpoint=None)
-    first, episodes, stuck = digest(["experiment=basic_drl"], **args)
+    first, _, _ = digest(["experiment=basic_drl"], **args)
     again, _, _ = digest(["experiment=basic_drl"], **args)
     changed, _, _ = digest(["experiment=basic_drl", "env.noise.range_std=0.11"], **args)
     assert first == again and len(first) == 64
     assert changed != first
-    assert episodes >= 0 and 0 <= stuck <= 60

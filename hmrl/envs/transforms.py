@@ -85,7 +85,7 @@ class LocalOptimumDetector(ResizingBuffers, Transform):
         rows = mask.reshape(-1).cpu().numpy()
         history[rows] = _positions(xy)[rows, None]
         count[rows] = 0
-        tensordict_reset.set(self.out_keys[0], self._stuck(xy))
+        tensordict_reset.set(self.out_keys[0], self._stuck(history, count, xy))
         return tensordict_reset
 
     def _step(self, tensordict: TensorDictBase, next_tensordict: TensorDictBase
@@ -96,12 +96,11 @@ class LocalOptimumDetector(ResizingBuffers, Transform):
         history, count = self._views()
         count += 1
         history[np.arange(len(count)), count % (self.window + 1)] = _positions(xy)
-        next_tensordict.set(self.out_keys[0], self._stuck(xy))
+        next_tensordict.set(self.out_keys[0], self._stuck(history, count, xy))
         return next_tensordict
 
-    def _stuck(self, xy: torch.Tensor) -> torch.Tensor:
-        """The flag ``[*batch, 1]`` (on ``xy``'s device) from the window as it is now."""
-        history, count = self._views()
+    def _stuck(self, history: np.ndarray, count: np.ndarray, xy: torch.Tensor) -> torch.Tensor:
+        """The flag ``[*batch, 1]`` (on ``xy``'s device) from the window (:meth:`_views`)."""
         rows, size = np.arange(len(count)), self.window + 1
         now = history[rows, count % size].astype(np.float64)
         then = history[rows, (count + 1) % size].astype(np.float64)
