@@ -29,3 +29,4 @@ imitation_weight_end: null # a number: the weight goes linearly to it over imita
 imitation_anneal_frames: 0
 imitation_anneal_start: 0  # env frames the weight is held before the anneal begins
 n_steps: 1                 # > 1: n-step TD targets over the executed actions (hmrl.training.nstep); 1: TD3
+takeover_cost: 0.0         # > 0: subtracted from the reward of each step after which the operator takes over (HACO; hmrl.training.takeover)

@@ -59,6 +59,9 @@ class AlgoConfig:
     decays its demonstration term).
     ``n_steps`` > 1: n-step TD targets (the discounted reward of up to n executed steps, then
     the bootstrap; :mod:`hmrl.training.nstep`). 1: TD3's one-step targets, as in the paper.
+    ``takeover_cost`` > 0 subtracts that from the env reward of each transition after which
+    the operator takes over (HACO's intervention cost, :mod:`hmrl.training.takeover`); needs
+    an operator in the loop. 0: off, as in the paper.
     """
 
     gamma: float = 0.99
@@ -91,6 +94,7 @@ class AlgoConfig:
     imitation_anneal_frames: int = 0
     imitation_anneal_start: int = 0
     n_steps: int = 1
+    takeover_cost: float = 0.0
 
     def __post_init__(self) -> None:
         if self.objective not in ("td3", "pvp"):
@@ -103,7 +107,12 @@ class AlgoConfig:
             raise ValueError(f"algo.n_steps={self.n_steps} sums the env reward over n steps; "
                              f"algo.objective={self.objective} learns without it: use "
                              "n_steps=1")
-        for name in ("reward_scale", "preactivation_penalty", "imitation_weight"):
+        if self.takeover_cost and self.objective != "td3":
+            raise ValueError(f"algo.takeover_cost={self.takeover_cost} is charged on the env "
+                             f"reward; algo.objective={self.objective} learns without it: use "
+                             "takeover_cost=0")
+        for name in ("reward_scale", "preactivation_penalty", "imitation_weight",
+                     "takeover_cost"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
                 raise ValueError(f"algo.{name} must be a finite number >= 0, got {value}")

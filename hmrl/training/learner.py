@@ -3,11 +3,14 @@ buffer, with the update-to-data bookkeeping and the schedules that advance with 
 
 from __future__ import annotations
 
+from functools import partial
+
 import torch
 from tensordict import TensorDictBase
 
 from hmrl.human.transforms import HMCDM_KEYS
 from hmrl.training.config import AlgoConfig, ModelConfig
+from hmrl.training.takeover import charge_takeovers
 from hmrl.training.td3 import (
     HUMAN_ACTIVE,
     REPLAY_KEYS,
@@ -23,6 +26,18 @@ __all__ = ["STORED_KEYS", "Learner"]
 #: What the buffer keeps: the TD3 transition and, when a human took part, a_m, a_h, the
 #: human's flag and w_m ("action" is always what the env executed).
 STORED_KEYS = (*REPLAY_KEYS, *HMCDM_KEYS)
+
+
+def _charged_reward(data: TensorDictBase, cost: float) -> torch.Tensor:
+    """The env reward of trajectories ``[N, T]`` less ``cost`` after each takeover
+    (:func:`~hmrl.training.takeover.charge_takeovers`), ``[N, T - 1]``."""
+    if HUMAN_ACTIVE not in data.keys(True):
+        raise KeyError("algo.takeover_cost charges the operator's takeovers, but the collected "
+                       "data has no ('human', 'active'): train with an operator (e.g. "
+                       "experiment=hmcdm) or set algo.takeover_cost=0")
+    return charge_takeovers(data.get(("next", "reward")).squeeze(-1),
+                            data.get(HUMAN_ACTIVE).squeeze(-1),
+                            data.get(("next", "done")).squeeze(-1), cost)
 
 
 class Learner:
@@ -54,10 +69,15 @@ class Learner:
             self.buffer = make_replay_buffer(algo, scratch_dir=scratch_dir)
         self.weight = weight
         self.n_step = None
-        if algo.n_steps > 1:  # n-step targets: each batch's windows, held steps carried over
+        if algo.n_steps > 1 or algo.takeover_cost > 0:
+            # n-step targets and/or the takeover cost: each batch's windows, held steps
+            # carried over to the next batch
             from hmrl.training.nstep import NStepWindow
 
-            self.n_step = NStepWindow(algo.n_steps, algo.gamma, STORED_KEYS)
+            reward_fn = None
+            if algo.takeover_cost > 0:
+                reward_fn = partial(_charged_reward, cost=algo.takeover_cost)
+            self.n_step = NStepWindow(algo.n_steps, algo.gamma, STORED_KEYS, reward_fn)
         self.frames = 0
         self._debt = 0.0
 
@@ -67,8 +87,8 @@ class Learner:
 
     def observe(self, data: TensorDictBase) -> int:
         """Store the batch (its executed actions; with ``algo.n_steps`` > 1 its n-step
-        transitions, from a ``[robots, time]`` batch) and advance noise and w_m; returns
-        frames."""
+        transitions, from a ``[robots, time]`` batch; with ``algo.takeover_cost`` the reward
+        charged, one step later) and advance noise and w_m; returns frames."""
         frames = data.numel()
         if self.n_step is not None:
             rows = self.n_step(data)

@@ -29,6 +29,8 @@ learner's checkpoint), so every transition gets its full window.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import torch
 from tensordict import TensorDict, TensorDictBase
 
@@ -88,13 +90,22 @@ class NStepWindow:
     first gives ``N * (T - n + 1)``). The collector's trajectories continue across batches,
     so a held step's window is the same as if the batch had been longer. ``keys``: what to
     keep of each step besides the ``("next", ...)`` entries rewritten here.
+
+    ``reward_fn`` (optional) replaces the env reward before the sums: given the trajectories
+    ``[N, T]`` it returns the rewards of their first ``T - 1`` steps (it may read step t + 1,
+    e.g. :func:`~hmrl.training.takeover.charge_takeovers`); one step more is then held back,
+    and ``n_steps`` = 1 is allowed (plain transitions with the rewritten reward).
     """
 
-    def __init__(self, n_steps: int, gamma: float, keys: tuple) -> None:
-        if n_steps < 2:
+    def __init__(self, n_steps: int, gamma: float, keys: tuple,
+                 reward_fn: Callable[[TensorDictBase], torch.Tensor] | None = None) -> None:
+        if n_steps < (1 if reward_fn is not None else 2):
             raise ValueError(f"NStepWindow is for n_steps >= 2 (1 is plain TD), got {n_steps}")
         self.n_steps, self.gamma = n_steps, gamma
         self.keys = tuple(dict.fromkeys((*keys, *_NEXT_KEYS)))
+        self.reward_fn = reward_fn
+        # a reward that looks one step ahead holds one step more (its successor is unknown)
+        self._hold = n_steps - 1 + (reward_fn is not None)
         self._held: TensorDictBase | None = None
 
     def __call__(self, data: TensorDictBase) -> TensorDictBase:
@@ -107,11 +118,15 @@ class NStepWindow:
                 raise ValueError(f"NStepWindow: {data.batch_size[0]} robots in this batch, "
                                  f"{self._held.batch_size[0]} in the held steps")
             data = torch.cat((self._held, data), 1)
-        self._held = data[:, -(self.n_steps - 1):].clone()
-        if data.batch_size[1] < self.n_steps:
+        self._held = data[:, -self._hold:].clone()
+        if data.batch_size[1] < self._hold + 1:
             return data[:, :0].reshape(-1)
+        reward = data.get(("next", "reward")).squeeze(-1)
+        if self.reward_fn is not None:
+            reward = self.reward_fn(data)
+            data = data[:, :-1]
         total, steps, terminal, ended, last = n_step_returns(
-            *(data.get(("next", k)).squeeze(-1) for k in ("reward", "terminated", "done")),
+            reward, *(data.get(("next", k)).squeeze(-1) for k in ("terminated", "done")),
             data.get(("next", "observation")), self.gamma, self.n_steps)
         m = total.shape[1]
         out = data[:, :m].clone()
