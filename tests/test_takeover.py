@@ -88,3 +88,24 @@ def test_the_takeover_cost_is_validated_and_off_by_default():
         AlgoConfig(takeover_cost=1.0, objective="pvp", reward_scale=0.0)
     with pytest.raises(ConfigError, match="takeover_cost"):
         compose_run(*TINY, "algo.takeover_cost=nan")
+
+
+def test_a_tiny_hmcdm_run_with_a_takeover_cost_holds_one_step_and_resumes(tmp_path):
+    from hmrl.training import train
+    from hmrl.training.checkpoint import load_checkpoint
+    from hmrl.training.loop import _Run
+
+    args = [*TINY, "experiment=hmcdm", "human=oracle", "human.simulated.bout_probability=0.3",
+            "algo.takeover_cost=5", "train.save_buffer=true", "train.torch_threads=1",
+            "train.total_frames=200"]
+    summary = train(compose_run(*args), tmp_path)
+    assert summary["frames"] == 200 and summary["updates"] > 0
+    held = load_checkpoint(tmp_path / "checkpoints" / "last.pt")["learner"]["n_step"]
+    robots = held["batch_size"][0]
+    assert held["batch_size"] == [robots, 1]  # one-step targets, one step waiting
+    train(compose_run(*args[:-1], "train.total_frames=400", "resume=true"), tmp_path)
+    run = _Run(compose_run(*args[:-1], "train.total_frames=400", "resume=true"), tmp_path)
+    run.load(tmp_path / "checkpoints" / "last.pt")
+    stored = run.learner.buffer[:]
+    assert len(stored) == 400 - robots
+    assert int(stored["human", "active"].sum()) > 0
