@@ -101,13 +101,15 @@ def test_invalid_model_config():
         ModelConfig(critic_widths=(10,))
 
 
-@pytest.mark.parametrize("mode", ["trainable", "reference_frozen"])
-def test_twin_critic_loss_matches_torchrl_td3loss(mode):
+@pytest.mark.parametrize("mode,layer_norm", [("trainable", False), ("reference_frozen", False),
+                                             ("trainable", True)])
+def test_twin_critic_loss_matches_torchrl_td3loss(mode, layer_norm):
     """hmrl's batched losses give TorchRL's TD3Loss values and gradients on the same parameters
     (a terminated transition included: no bootstrap there)."""
     from torchrl.objectives import TD3Loss, ValueEstimators
 
-    td3 = make_td3(SPEC, ModelConfig((32, 24), (32, 24), mode), AlgoConfig(loss_function="l2"))
+    td3 = make_td3(SPEC, ModelConfig((32, 24), (32, 24), mode, layer_norm),
+                   AlgoConfig(loss_function="l2"))
     ref = TD3Loss(td3.actor, td3.critic, action_spec=SPEC, num_qvalue_nets=2,
                   loss_function="l2")
     ref.make_value_estimator(ValueEstimators.TD0, gamma=0.99)
@@ -259,3 +261,21 @@ def test_the_imitation_weight_anneals_with_env_frames_and_the_learner_applies_it
     learner.frames = 500  # as if 500 frames had been observed
     learner.update()
     assert learner.td3.loss.imitation_weight == pytest.approx(1.5)
+
+
+def test_the_normalised_critic_ignores_the_scale_of_its_hidden_layers():
+    """With ``layer_norm`` each hidden layer is normalised before its ReLU: scaling the first
+    layer (weights and bias) by a positive factor leaves Q unchanged; without it Q moves."""
+    torch.manual_seed(0)
+    s, a = torch.randn(9, 6), torch.randn(9, 2)
+    for layer_norm in (True, False):
+        critic = TFCCritic(6, 2, (16, 12), layer_norm=layer_norm)
+        q = critic(s, a)
+        with torch.no_grad():
+            critic.fc_state.weight.mul_(3.0)
+            critic.fc_state.bias.mul_(3.0)
+        moved = (critic(s, a) - q).abs().max()
+        assert (moved < 1e-4) if layer_norm else (moved > 1e-2)  # eps of layer_norm
+    plain = TFCCritic(6, 2, (5, 4))
+    normed = TFCCritic(6, 2, (5, 4), layer_norm=True)
+    assert plain.state_dict().keys() == normed.state_dict().keys()  # no new parameters

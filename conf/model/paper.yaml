@@ -2,3 +2,4 @@
 actor_widths: [800, 600]
 critic_widths: [800, 600]
 critic_mode: trainable     # or reference_frozen: W_Ts, W_Ta, b_Ta never learn
+critic_layer_norm: false   # true: the hidden layers normalised before their ReLU (RLPD; not in the paper)

@@ -2,3 +2,4 @@
 actor_widths: [400, 300]
 critic_widths: [400, 300]
 critic_mode: trainable
+critic_layer_norm: false   # true: the hidden layers normalised before their ReLU (RLPD; not in the paper)

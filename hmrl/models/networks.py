@@ -50,11 +50,17 @@ class TFCCritic(nn.Module):
     ``L_s = ReLU(FC(s))``; ``L_c = L_s W_Ts + a W_Ta + b_Ta``; ``Q = FC(ReLU(L_c))``. T_s has
     no bias of its own (Eq. 3 has only ``b_Ta``). In ``reference_frozen`` mode ``W_Ts``,
     ``W_Ta`` and ``b_Ta`` are used detached, so they stay at their initial values.
+    ``layer_norm`` (not in the paper; off by default) normalises ``FC(s)`` and ``L_c`` over
+    their features before each ReLU, without learnt scale or shift (the parameters, and so
+    the state dict, are those of Eq. 3): the critic regularisation of RLPD (Ball et al. 2023)
+    that keeps Q from extrapolating far off the data at several updates per env frame.
     """
 
     def __init__(self, state_dim: int = 24, action_dim: int = 2,
-                 widths: Sequence[int] = (800, 600), mode: str = "trainable") -> None:
+                 widths: Sequence[int] = (800, 600), mode: str = "trainable",
+                 layer_norm: bool = False) -> None:
         super().__init__()
+        self.layer_norm = bool(layer_norm)
         if mode not in CRITIC_MODES:
             raise ValueError(f"critic mode must be one of {CRITIC_MODES}, got {mode!r}")
         if len(widths) != 2:
@@ -71,7 +77,8 @@ class TFCCritic(nn.Module):
                   "transform_action.weight": self.transform_action.weight,
                   "transform_action.bias": self.transform_action.bias,
                   "head.weight": self.head.weight, "head.bias": self.head.bias}
-        return tfc_q_value(state, action, params, frozen=self.mode == "reference_frozen")
+        return tfc_q_value(state, action, params, frozen=self.mode == "reference_frozen",
+                           layer_norm=self.layer_norm)
 
 
 def _linear(x: torch.Tensor, weight: torch.Tensor, bias: torch.Tensor | None = None
@@ -90,21 +97,31 @@ def _linear(x: torch.Tensor, weight: torch.Tensor, bias: torch.Tensor | None = N
 
 
 def tfc_q_value(state: torch.Tensor, action: torch.Tensor, params: Mapping[str, torch.Tensor],
-                frozen: bool = False) -> torch.Tensor:
+                frozen: bool = False, layer_norm: bool = False) -> torch.Tensor:
     """Eq. (3) on explicit parameters (names as in :class:`TFCCritic`): ``Q(s, a)``, shape
     ``(..., 1)``.
 
     Parameters stacked along a leading dim K (TorchRL's twin critics: ``(K, out, in)``)
     evaluate all K critics at once on a ``(B, dim)`` batch and give ``(K, B, 1)``.
-    ``frozen`` (``reference_frozen`` mode) detaches ``W_Ts``, ``W_Ta`` and ``b_Ta``.
+    ``frozen`` (``reference_frozen`` mode) detaches ``W_Ts``, ``W_Ta`` and ``b_Ta``;
+    ``layer_norm`` normalises both hidden layers before their ReLU (:class:`TFCCritic`).
     """
     w_ts = params["transform_state.weight"]
     w_ta, b_ta = params["transform_action.weight"], params["transform_action.bias"]
     if frozen:
         w_ts, w_ta, b_ta = w_ts.detach(), w_ta.detach(), b_ta.detach()
-    l_s = torch.relu(_linear(state, params["fc_state.weight"], params["fc_state.bias"]))
-    l_c = _linear(l_s, w_ts) + _linear(action, w_ta, b_ta)
+    norm = _feature_norm if layer_norm else _identity
+    l_s = torch.relu(norm(_linear(state, params["fc_state.weight"], params["fc_state.bias"])))
+    l_c = norm(_linear(l_s, w_ts) + _linear(action, w_ta, b_ta))
     return _linear(torch.relu(l_c), params["head.weight"], params["head.bias"])
+
+
+def _feature_norm(x: torch.Tensor) -> torch.Tensor:
+    return F.layer_norm(x, x.shape[-1:])
+
+
+def _identity(x: torch.Tensor) -> torch.Tensor:
+    return x
 
 
 def make_actor(action_spec: TensorSpec, state_dim: int = 24,
@@ -115,7 +132,7 @@ def make_actor(action_spec: TensorSpec, state_dim: int = 24,
 
 
 def make_critic(state_dim: int = 24, action_dim: int = 2, widths: Sequence[int] = (800, 600),
-                mode: str = "trainable") -> ValueOperator:
+                mode: str = "trainable", layer_norm: bool = False) -> ValueOperator:
     """The critic as a TorchRL ``ValueOperator``: (observation, action) -> state_action_value."""
-    return ValueOperator(TFCCritic(state_dim, action_dim, widths, mode),
+    return ValueOperator(TFCCritic(state_dim, action_dim, widths, mode, layer_norm),
                          in_keys=["observation", "action"])

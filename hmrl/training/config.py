@@ -15,11 +15,14 @@ __all__ = ["AlgoConfig", "EvalConfig", "LoggerConfig", "ModelConfig", "RunConfig
 
 @dataclass(frozen=True)
 class ModelConfig:
-    """Actor widths (24 -> w1 -> w2 -> 2) and the TFC/CFC critic's widths and mode."""
+    """Actor widths (24 -> w1 -> w2 -> 2) and the TFC/CFC critic's widths and mode;
+    ``critic_layer_norm``: normalise the critic's hidden layers (not in the paper, off;
+    :class:`~hmrl.models.TFCCritic`)."""
 
     actor_widths: tuple[int, ...] = (800, 600)
     critic_widths: tuple[int, int] = (800, 600)
     critic_mode: str = "trainable"
+    critic_layer_norm: bool = False
 
     def __post_init__(self) -> None:
         from hmrl.models import CRITIC_MODES

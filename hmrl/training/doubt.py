@@ -55,6 +55,6 @@ class CriticDoubt(TensorDictModuleBase):
     def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
         loss = self._loss
         q = tfc_q_value(tensordict.get(self.state_key), tensordict.get(self.action_key),
-                        loss._flat("qvalue_network_params"), loss._frozen)
+                        loss._flat("qvalue_network_params"), **loss._critic_options)
         tensordict.set(DOUBT_KEY, critic_doubt(q.squeeze(-1), self.signal).unsqueeze(-1))
         return tensordict

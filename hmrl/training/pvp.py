@@ -73,7 +73,7 @@ class ProxyValueTD3Loss(TwinCriticTD3Loss):
         states, actions, labels = proxy_labels(tensordict, self.proxy_value,
                                                self.actor_network.in_keys[0])
         q = tfc_q_value(states, actions, self._flat("qvalue_network_params"),
-                        self._frozen).squeeze(-1)
+                        **self._critic_options).squeeze(-1)
         pv_loss = proxy_value_loss(q, labels)
         metadata.update(loss_td=td_loss.detach(), loss_proxy=pv_loss.detach(),
                         human_rows=labels.numel() // 2)

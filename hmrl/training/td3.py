@@ -83,7 +83,9 @@ class TwinCriticTD3Loss(TD3Loss):
         super().__init__(actor_network, qvalue_network, **kwargs)
         if self.reduction != "mean":
             raise ValueError(f"TwinCriticTD3Loss reduces by the mean, got {self.reduction!r}")
-        self._frozen = qvalue_network.module.mode == "reference_frozen"
+        # how the critic evaluates Eq. 3 (its mode and normalisation), for tfc_q_value
+        self._critic_options = {"frozen": qvalue_network.module.mode == "reference_frozen",
+                                "layer_norm": qvalue_network.module.layer_norm}
         self.reward_scale = float(reward_scale)
         self.preactivation_penalty = float(preactivation_penalty)
         self.imitation_weight = float(imitation_weight)
@@ -118,7 +120,7 @@ class TwinCriticTD3Loss(TD3Loss):
             next_action = (next_action + noise).clamp(self.min_action, self.max_action)
             next_q = tfc_q_value(next_state, next_action,
                                  self._flat("target_qvalue_network_params"),
-                                 self._frozen).squeeze(-1).min(0).values
+                                 **self._critic_options).squeeze(-1).min(0).values
             reward = self.reward_scale * tensordict.get(("next", keys.reward)).squeeze(-1)
             alive = ~tensordict.get(("next", keys.terminated)).squeeze(-1)
             discount = self.value_estimator.gamma
@@ -127,7 +129,7 @@ class TwinCriticTD3Loss(TD3Loss):
                 discount = discount ** steps.squeeze(-1).to(reward.dtype)
             target = reward + discount * alive * next_q
         current = tfc_q_value(state, action, self._flat("qvalue_network_params"),
-                              self._frozen).squeeze(-1)
+                              **self._critic_options).squeeze(-1)
         loss = distance_loss(current, target.expand_as(current),
                              loss_function=self.loss_function).sum(0).mean()
         metadata = {"td_error": (current.detach() - target).pow(2), "next_state_value": next_q,
@@ -141,7 +143,7 @@ class TwinCriticTD3Loss(TD3Loss):
         action = torch.tanh(pre)
         q1 = {k: v[0].detach() for k, v in
               self._flat("qvalue_network_params").items()}
-        value = tfc_q_value(state, action, q1, self._frozen).squeeze(-1)
+        value = tfc_q_value(state, action, q1, **self._critic_options).squeeze(-1)
         loss = -value.mean()
         metadata = {"state_action_value_actor": value.detach()}
         if self.preactivation_penalty > 0:
@@ -221,7 +223,7 @@ def make_td3(action_spec: TensorSpec, model: ModelConfig, algo: AlgoConfig,
     ``algo.objective="pvp"``: the critic loss of :mod:`hmrl.training.pvp`."""
     actor = make_actor(action_spec, state_dim, model.actor_widths)
     critic = make_critic(state_dim, action_spec.shape[-1], model.critic_widths,
-                         model.critic_mode)
+                         model.critic_mode, model.critic_layer_norm)
     if algo.objective == "pvp":
         from hmrl.training.pvp import ProxyValueTD3Loss
 
