@@ -60,6 +60,18 @@ def test_the_30k_recipe_with_another_preset_changes_only_the_operator(preset, li
     assert to_dict(other.env) == to_dict(expert.env)
 
 
+@pytest.mark.parametrize("recipe, base", [("hmcdm_utd2_30k", "hmcdm_nstep_30k"),
+                                          ("basic_drl_utd2_30k", "basic_drl_nstep_30k")])
+def test_the_utd2_recipes_change_only_the_update_ratio(recipe, base):
+    from hmrl.experiment import compose as compose_run
+
+    new, old = to_dict(compose_run([f"experiment={recipe}"])), to_dict(
+        compose_run([f"experiment={base}"]))
+    assert new["algo"].pop("utd_ratio") == 2.0 and old["algo"].pop("utd_ratio") == 1.0
+    assert (new.pop("name"), old.pop("name")) == (recipe, base)
+    assert new == old
+
+
 def test_long_range_overrides_only_the_distance():
     cfg = compose_env("env=long_range")
     assert cfg.scenario.min_start_goal_distance == 6.0
