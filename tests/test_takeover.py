@@ -55,8 +55,9 @@ def test_the_window_holds_one_step_more_and_gives_the_windows_of_one_long_batch(
     expected = NStepWindow(3, 0.9, keys)(torch.cat((plain, data[:, -1:]), 1))
     torch.testing.assert_close(whole.reshape(3, -1)["next", "reward"],
                                expected.reshape(3, -1)["next", "reward"][:, :9])
-    assert (whole["next", "reward"] != NStepWindow(3, 0.9, keys)(data)[: whole.numel()][
-        "next", "reward"]).any()  # the cost changed some windows
+    uncharged = NStepWindow(3, 0.9, keys)(data).reshape(3, -1)[:, :9]
+    changed = whole.reshape(3, -1)["next", "reward"] != uncharged["next", "reward"]
+    assert changed.any() and not changed.all()  # the cost changed some windows, not all
     # one-step transitions with the charged reward
     one = NStepWindow(1, 0.9, keys, charge)(data)
     torch.testing.assert_close(one.reshape(3, -1)["next", "reward"].squeeze(-1), charge(data))
