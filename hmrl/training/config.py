@@ -110,15 +110,15 @@ class AlgoConfig:
             raise ValueError(f"algo.n_steps={self.n_steps} sums the env reward over n steps; "
                              f"algo.objective={self.objective} learns without it: use "
                              "n_steps=1")
-        if self.takeover_cost and self.objective != "td3":
-            raise ValueError(f"algo.takeover_cost={self.takeover_cost} is charged on the env "
-                             f"reward; algo.objective={self.objective} learns without it: use "
-                             "takeover_cost=0")
         for name in ("reward_scale", "preactivation_penalty", "imitation_weight",
                      "takeover_cost"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
                 raise ValueError(f"algo.{name} must be a finite number >= 0, got {value}")
+        if self.takeover_cost and self.objective != "td3":
+            raise ValueError(f"algo.takeover_cost={self.takeover_cost} is charged on the env "
+                             f"reward; algo.objective={self.objective} learns without it: use "
+                             "takeover_cost=0")
         if self.imitation_anneal_start < 0:
             raise ValueError("algo.imitation_anneal_start must be >= 0 env frames, got "
                              f"{self.imitation_anneal_start}")
