@@ -26,6 +26,8 @@ __all__ = [
     "box_distance",
     "cylinder_distance",
     "goal_polar",
+    "mirror_action",
+    "mirror_state",
     "sector_minima",
     "unicycle_step",
     "velocity_to_action",
@@ -108,6 +110,38 @@ def sector_minima(ranges: Array, num_sectors: int) -> Array:
         raise ValueError(f"{num_beams} beams cannot be split into {num_sectors} equal sectors")
     grouped = ranges.reshape(*ranges.shape[:-1], num_sectors, num_beams // num_sectors)
     return _xp(ranges).amin(grouped, -1)
+
+
+def mirror_state(state: Array, num_sectors: int = 20) -> Array:
+    """The paper's state seen in a mirror through the robot's x axis (left <-> right).
+
+    ``state`` is ``[..., num_sectors + 4]``: sector minima right to left (m), goal distance
+    (m), goal bearing (rad, robot frame), last (v m/s, omega rad/s), the order of
+    :data:`hmrl.envs.OBSERVATION_KEYS`. The mirror reverses the sectors (the beams are
+    symmetric about x, :func:`beam_angles`), negates the bearing and omega, and keeps the
+    distances and v. Unicycle motion, the lidar and the reward are symmetric under it, so a
+    mirrored transition is one the robot could have had in the mirrored arena.
+    """
+    if state.shape[-1] != num_sectors + 4:
+        raise ValueError(f"mirror_state: a state of {num_sectors} sectors + goal distance, "
+                         f"bearing, v, omega has {num_sectors + 4} entries, got "
+                         f"{state.shape[-1]}")
+    xp = _xp(state)
+    sectors, goal_distance, bearing, speed, turn = (
+        state[..., :num_sectors], state[..., num_sectors:num_sectors + 1],
+        state[..., num_sectors + 1:num_sectors + 2], state[..., num_sectors + 2:num_sectors + 3],
+        state[..., num_sectors + 3:])
+    return xp.concatenate((xp.flip(sectors, (-1,) if xp is torch else -1), goal_distance,
+                           -bearing, speed, -turn), -1)
+
+
+def mirror_action(action: Array) -> Array:
+    """An actor-space action ``[..., 2]`` in the mirror of :func:`mirror_state`: the speed
+    part kept, the turn negated (Eq. 2 maps a2 to omega = w_max a2)."""
+    if action.shape[-1] != 2:
+        raise ValueError(f"mirror_action: an action is (a_v, a_omega), got {action.shape[-1]} "
+                         "entries")
+    return _xp(action).stack((action[..., 0], -action[..., 1]), -1)
 
 
 def box_distance(points: Array, boxes: Array) -> Array:

@@ -65,6 +65,9 @@ class AlgoConfig:
     ``takeover_cost`` > 0 subtracts that from the env reward of each transition after which
     the operator takes over (HACO's intervention cost, :mod:`hmrl.training.takeover`); needs
     an operator in the loop. 0: off, as in the paper.
+    ``mirror_probability`` > 0: each sampled transition is replaced by its left-right mirror
+    image with that probability (:mod:`hmrl.training.mirror`; 0.5: symmetric batches). 0:
+    off, as in the paper.
     """
 
     gamma: float = 0.99
@@ -98,6 +101,7 @@ class AlgoConfig:
     imitation_anneal_start: int = 0
     n_steps: int = 1
     takeover_cost: float = 0.0
+    mirror_probability: float = 0.0
 
     def __post_init__(self) -> None:
         if self.objective not in ("td3", "pvp"):
@@ -115,6 +119,9 @@ class AlgoConfig:
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
                 raise ValueError(f"algo.{name} must be a finite number >= 0, got {value}")
+        if not (math.isfinite(self.mirror_probability) and 0 <= self.mirror_probability <= 1):
+            raise ValueError(f"algo.mirror_probability is the share of sampled transitions "
+                             f"mirrored, in [0, 1], got {self.mirror_probability}")
         if self.takeover_cost and self.objective != "td3":
             raise ValueError(f"algo.takeover_cost={self.takeover_cost} is charged on the env "
                              f"reward; algo.objective={self.objective} learns without it: use "
