@@ -72,6 +72,19 @@ def test_the_utd2_recipes_change_only_the_update_ratio(recipe, base):
     assert new == old
 
 
+@pytest.mark.parametrize("recipe, base", [("hmcdm_utd2_mirror_30k", "hmcdm_utd2_30k"),
+                                          ("basic_drl_utd2_mirror_30k", "basic_drl_utd2_30k")])
+def test_the_mirror_recipes_change_only_the_mirror(recipe, base):
+    from hmrl.experiment import compose as compose_run
+
+    new, old = to_dict(compose_run([f"experiment={recipe}"])), to_dict(
+        compose_run([f"experiment={base}"]))
+    assert new["algo"].pop("mirror_probability") == 0.5
+    assert old["algo"].pop("mirror_probability") == 0.0
+    assert (new.pop("name"), old.pop("name")) == (recipe, base)
+    assert new == old
+
+
 def test_long_range_overrides_only_the_distance():
     cfg = compose_env("env=long_range")
     assert cfg.scenario.min_start_goal_distance == 6.0
