@@ -73,7 +73,8 @@ def test_the_utd2_recipes_change_only_the_update_ratio(recipe, base):
 
 
 @pytest.mark.parametrize("recipe, base", [("hmcdm_utd2_mirror_30k", "hmcdm_utd2_30k"),
-                                          ("basic_drl_utd2_mirror_30k", "basic_drl_utd2_30k")])
+                                          ("basic_drl_utd2_mirror_30k", "basic_drl_utd2_30k"),
+                                          ("hmcdm_utd4_ln_mirror_30k", "hmcdm_utd4_ln_30k")])
 def test_the_mirror_recipes_change_only_the_mirror(recipe, base):
     from hmrl.experiment import compose as compose_run
 
@@ -83,6 +84,17 @@ def test_the_mirror_recipes_change_only_the_mirror(recipe, base):
     assert old["algo"].pop("mirror_probability") == 0.0
     assert (new.pop("name"), old.pop("name")) == (recipe, base)
     assert new == old
+
+
+def test_the_utd4_mirror_reference_differs_from_its_hmcdm_recipe_only_in_the_operator():
+    from hmrl.experiment import compose as compose_run
+
+    basic = to_dict(compose_run(["experiment=basic_drl_utd4_ln_mirror_30k"]))
+    hmcdm = to_dict(compose_run(["experiment=hmcdm_utd4_ln_mirror_30k"]))
+    assert basic["model"] == hmcdm["model"] and basic["model"]["critic_layer_norm"]
+    for key in ("utd_ratio", "mirror_probability", "n_steps", "sigma_init", "batch_size"):
+        assert basic["algo"][key] == hmcdm["algo"][key], key
+    assert basic["human"]["operator"] != hmcdm["human"]["operator"]
 
 
 def test_long_range_overrides_only_the_distance():
