@@ -104,6 +104,11 @@ def test_the_transform_mirrors_whole_rows_together():
     torch.testing.assert_close(every["observation"], mirror_state(batch["observation"]))
 
 
+def _rows_of(sample: torch.Tensor, rows: torch.Tensor) -> bool:
+    """Whether every row of ``sample`` is exactly one of ``rows``."""
+    return bool((sample[:, None, :] == rows[None, :, :]).all(-1).any(-1).all())
+
+
 def test_the_buffer_stores_unmirrored_and_samples_mirrored():
     algo = AlgoConfig(mirror_probability=1.0, batch_size=16)
     buffer = make_replay_buffer(algo)
@@ -113,12 +118,11 @@ def test_the_buffer_stores_unmirrored_and_samples_mirrored():
     torch.testing.assert_close(stored["observation"], batch["observation"])
     sample = buffer.sample()
     # every sampled row is the mirror of a stored one
-    matches = torch.cdist(sample["observation"], mirror_state(batch["observation"])).min(-1)
-    assert float(matches.values.max()) < 1e-6
+    assert _rows_of(sample["observation"], mirror_state(batch["observation"]))
+    assert not _rows_of(sample["observation"], batch["observation"])
     plain = make_replay_buffer(AlgoConfig(batch_size=16))
     plain.extend(batch.clone())
-    assert torch.cdist(plain.sample()["observation"], batch["observation"]).min(-1) \
-        .values.max() < 1e-6
+    assert _rows_of(plain.sample()["observation"], batch["observation"])
 
 
 @pytest.mark.parametrize("value", [-0.1, 1.5, math.nan])
@@ -132,3 +136,30 @@ def test_the_transform_refuses_bad_batches():
         MirrorAugmentation(0.5)(TensorDict({"action": torch.zeros(3, 2)}, batch_size=[3]))
     with pytest.raises(ValueError, match="probability"):
         MirrorAugmentation(0.0)
+
+
+@pytest.mark.parametrize("objective", ["td3", "pvp"])
+def test_the_learner_trains_on_mirrored_samples(objective):
+    """Both of the learner's buffers (PVP keeps a second one for the human rows) sample
+    mirrored rows, and an update runs on them."""
+    from torchrl.data import Bounded
+
+    from hmrl.training.config import ModelConfig
+    from hmrl.training.learner import Learner
+
+    extra = {"reward_scale": 0.0} if objective == "pvp" else {}
+    algo = AlgoConfig(mirror_probability=1.0, batch_size=8, init_random_frames=0,
+                      objective=objective, **extra)
+    learner = Learner(Bounded(-1.0, 1.0, shape=(2,)), 24, ModelConfig((16, 16), (16, 16)), algo)
+    batch = _batch(32)
+    batch["w_m"] = torch.full((32, 1), 0.5)
+    batch["machine"] = TensorDict({"action": torch.zeros(32, 2)}, [32])
+    batch["next", "truncated"] = torch.zeros(32, 1, dtype=torch.bool)
+    learner.observe(batch.clone())
+    mirrored = mirror_state(batch["observation"])
+    buffers = [learner.buffer] + ([learner.human_buffer] if objective == "pvp" else [])
+    for buffer in buffers:
+        sample = buffer.sample(8) if objective == "pvp" else buffer.sample()
+        assert _rows_of(sample["observation"], mirrored)
+    metrics = learner.update()
+    assert math.isfinite(metrics["loss_qvalue"])
