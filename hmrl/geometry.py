@@ -112,17 +112,20 @@ def sector_minima(ranges: Array, num_sectors: int) -> Array:
     return _xp(ranges).amin(grouped, -1)
 
 
-def mirror_state(state: Array, num_sectors: int = 20) -> Array:
+def mirror_state(state: Array, num_sectors: int | None = None) -> Array:
     """The paper's state seen in a mirror through the robot's x axis (left <-> right).
 
     ``state`` is ``[..., num_sectors + 4]``: sector minima right to left (m), goal distance
     (m), goal bearing (rad, robot frame), last (v m/s, omega rad/s), the order of
-    :data:`hmrl.envs.OBSERVATION_KEYS`. The mirror reverses the sectors (the beams are
+    :data:`hmrl.envs.OBSERVATION_KEYS` (``num_sectors`` None: all but the last four entries;
+    give it to have the layout checked). The mirror reverses the sectors (the beams are
     symmetric about x, :func:`beam_angles`), negates the bearing and omega, and keeps the
     distances and v. Unicycle motion, the lidar and the reward are symmetric under it, so a
     mirrored transition is one the robot could have had in the mirrored arena.
     """
-    if state.shape[-1] != num_sectors + 4:
+    if num_sectors is None:
+        num_sectors = state.shape[-1] - 4
+    if num_sectors < 1 or state.shape[-1] != num_sectors + 4:
         raise ValueError(f"mirror_state: a state of {num_sectors} sectors + goal distance, "
                          f"bearing, v, omega has {num_sectors + 4} entries, got "
                          f"{state.shape[-1]}")

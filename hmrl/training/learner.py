@@ -61,13 +61,12 @@ class Learner:
                                                                algo)
         self.human_buffer = None
         if algo.objective == "pvp":  # two buffers sampled in parts: sizes given per call
-            self.buffer = make_replay_buffer(algo, scratch_dir=scratch_dir, sized=False,
-                                             state_dim=state_dim)
+            self.buffer = make_replay_buffer(algo, scratch_dir=scratch_dir, sized=False)
             self.human_buffer = make_replay_buffer(
                 algo, scratch_dir=None if scratch_dir is None else f"{scratch_dir}_human",
-                sized=False, state_dim=state_dim)
+                sized=False)
         else:
-            self.buffer = make_replay_buffer(algo, scratch_dir=scratch_dir, state_dim=state_dim)
+            self.buffer = make_replay_buffer(algo, scratch_dir=scratch_dir)
         self.weight = weight
         self.n_step = None
         if algo.n_steps > 1 or algo.takeover_cost > 0:

@@ -29,20 +29,17 @@ class MirrorAugmentation(Transform):
     """Replay-buffer transform: each row of a sampled batch ``[B]`` is replaced by its mirror
     image with probability ``probability`` (states and every action key present, together).
 
-    Use it as ``TensorDictReplayBuffer(..., transform=MirrorAugmentation(p, num_sectors))``:
+    Use it as ``TensorDictReplayBuffer(..., transform=MirrorAugmentation(p))``:
     it acts on :meth:`forward` (sampling) only; writes into the buffer are stored unchanged.
     The draws use torch's global generator (seeded by the run's seed).
     """
 
-    def __init__(self, probability: float, num_sectors: int = 20) -> None:
+    def __init__(self, probability: float) -> None:
         if not 0 < probability <= 1:
             raise ValueError(f"MirrorAugmentation: the probability must be in (0, 1], got "
                              f"{probability}")
-        if num_sectors < 1:
-            raise ValueError(f"MirrorAugmentation: num_sectors must be >= 1, got {num_sectors}")
         super().__init__(in_keys=[], out_keys=[])
         self.probability = float(probability)
-        self.num_sectors = int(num_sectors)
 
     def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
         if tensordict.batch_dims != 1:
@@ -57,8 +54,7 @@ class MirrorAugmentation(Transform):
         for key in MIRRORED_STATES:
             if key in keys:
                 value = tensordict.get(key)
-                tensordict.set(key, torch.where(column, mirror_state(value, self.num_sectors),
-                                                value))
+                tensordict.set(key, torch.where(column, mirror_state(value), value))
         for key in MIRRORED_ACTIONS:
             if key in keys:
                 value = tensordict.get(key)
@@ -70,4 +66,4 @@ class MirrorAugmentation(Transform):
                            "env transform")
 
     def extra_repr(self) -> str:
-        return f"probability={self.probability}, num_sectors={self.num_sectors}"
+        return f"probability={self.probability}"

@@ -298,12 +298,12 @@ def make_exploration_policy(actor: torch.nn.Module, action_spec: TensorSpec,
 
 
 def make_replay_buffer(algo: AlgoConfig, scratch_dir: str | None = None,
-                       sized: bool = True, state_dim: int = 24) -> TensorDictReplayBuffer:
+                       sized: bool = True) -> TensorDictReplayBuffer:
     """Uniform replay; memmap storage (on disk) or in-RAM tensors. Extend it with
     ``data.select(*REPLAY_KEYS)`` so that only what TD3 trains on is kept. ``sized``:
     ``sample()`` draws ``algo.batch_size`` rows (False: each ``sample(n)`` gives its size).
     ``algo.mirror_probability`` > 0: samples pass :class:`~hmrl.training.mirror.
-    MirrorAugmentation` (states of ``state_dim`` = sectors + 4 entries)."""
+    MirrorAugmentation`."""
     if algo.buffer_storage == "memmap":
         # existsok: a resumed run reuses its scratch files (they are refilled, or loaded)
         storage = LazyMemmapStorage(algo.buffer_size, scratch_dir=scratch_dir, existsok=True)
@@ -313,7 +313,7 @@ def make_replay_buffer(algo: AlgoConfig, scratch_dir: str | None = None,
     if algo.mirror_probability > 0:
         from hmrl.training.mirror import MirrorAugmentation
 
-        transform = MirrorAugmentation(algo.mirror_probability, num_sectors=state_dim - 4)
+        transform = MirrorAugmentation(algo.mirror_probability)
     return TensorDictReplayBuffer(storage=storage, sampler=RandomSampler(), transform=transform,
                                   batch_size=algo.batch_size if sized else None)
 
