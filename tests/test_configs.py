@@ -43,13 +43,15 @@ def test_the_v3_presets_compose_on_expert_v3s_driving(name):
             simulated.lapse_probability) == limits[name]
 
 
-@pytest.mark.parametrize("preset, limits", [("paper_human", (5, 0.1, 0.01, 0.8)),
-                                             ("novice", (5, 0.15, 0.0, 0.6))])
-def test_the_30k_recipe_with_another_preset_changes_only_the_operator(preset, limits):
+@pytest.mark.parametrize("recipe, base, limits", [
+    ("hmcdm_paper_human_nstep_30k", "hmcdm_nstep_30k", (5, 0.1, 0.01, 0.8)),
+    ("hmcdm_novice_nstep_30k", "hmcdm_nstep_30k", (5, 0.15, 0.0, 0.6)),
+    ("hmcdm_paper_human_utd4_ln_mirror_30k", "hmcdm_utd4_ln_mirror_30k", (5, 0.1, 0.01, 0.8))])
+def test_the_30k_recipes_with_another_preset_change_only_the_operator(recipe, base, limits):
     from hmrl.experiment import compose as compose_run
 
-    expert = compose_run(["experiment=hmcdm_nstep_30k"])
-    other = compose_run([f"experiment=hmcdm_{preset}_nstep_30k"])
+    expert = compose_run([f"experiment={base}"])
+    other = compose_run([f"experiment={recipe}"])
     simulated = other.human.simulated
     assert (simulated.reaction_steps, simulated.command_noise, simulated.lapse_probability,
             simulated.cruise_speed) == limits
@@ -58,6 +60,7 @@ def test_the_30k_recipe_with_another_preset_changes_only_the_operator(preset, li
     assert to_dict(other.algo) == to_dict(expert.algo)
     assert to_dict(other.train) == to_dict(expert.train)
     assert to_dict(other.env) == to_dict(expert.env)
+    assert to_dict(other.model) == to_dict(expert.model)
 
 
 @pytest.mark.parametrize("recipe, base", [("hmcdm_utd2_30k", "hmcdm_nstep_30k"),
