@@ -124,6 +124,9 @@ def mirror_state(state: Array, num_sectors: int | None = None) -> Array:
     mirrored transition is one the robot could have had in the mirrored arena.
     """
     if num_sectors is None:
+        if state.shape[-1] < 5:
+            raise ValueError(f"mirror_state: a state is >= 1 sector + goal distance, bearing, v, "
+                             f"omega (>= 5 entries), got {state.shape[-1]}")
         num_sectors = state.shape[-1] - 4
     if num_sectors < 1 or state.shape[-1] != num_sectors + 4:
         raise ValueError(f"mirror_state: a state of {num_sectors} sectors + goal distance, "

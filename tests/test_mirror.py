@@ -33,7 +33,7 @@ def test_mirror_state_by_hand():
 def test_mirror_rejects_other_layouts():
     with pytest.raises(ValueError, match="24 entries, got 25"):
         mirror_state(torch.zeros(2, 25), num_sectors=20)
-    with pytest.raises(ValueError, match="got 4"):
+    with pytest.raises(ValueError, match=r">= 5 entries\), got 4"):
         mirror_state(torch.zeros(4))  # no room for a sector
     with pytest.raises(ValueError, match="got 3 entries"):
         mirror_action(torch.zeros(3))
