@@ -353,6 +353,13 @@ def test_evaluation_at_listed_budgets_survives_a_resume_and_collisions_add_up(tm
     counted = [int(r["training_collisions"]) for r in evals]
     assert counted == sorted(counted) and counted[-1] <= collisions
     assert all(r["human_steps"] == "0" and r["takeover_share"] == "" for r in evals)
+    # each point of the curve keeps its actor; the 120-frame one was not the final one
+    kept = sorted(p.name for p in (tmp_path / "actors").iterdir())
+    assert kept == ["actor_120.pt", "actor_280.pt"]
+    early = load_checkpoint(tmp_path / "actors" / "actor_120.pt")
+    final = load_checkpoint(tmp_path / "actor.pt")
+    assert early["frames"] == 120 and final["frames"] == 400
+    assert any(not torch.equal(early["actor"][k], final["actor"][k]) for k in final["actor"])
 
 
 def test_eval_at_frames_must_increase():

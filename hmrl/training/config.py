@@ -180,7 +180,10 @@ class TrainConfig:
     ``eval_first_scenario`` + 0, 1, ... (the reported evaluations use 0, 1, ...; a large
     offset keeps a tuning criterion off them). Training time
     (what ``max_wall_minutes`` bounds) excludes these evaluations. ``stop_at_eval_success``
-    > 0 ends the run at the first periodic evaluation that reaches it.
+    > 0 ends the run at the first periodic evaluation that reaches it. ``save_eval_actors``
+    keeps the actor of each periodic evaluation as ``actors/actor_<frames>.pt`` (the format
+    of ``actor.pt``), so a point of the learning curve can be evaluated again elsewhere
+    (another arena, more episodes).
     ``init_from``: start from a trained policy instead of from scratch (Algorithm 2 goes on
     training the H-MCDM policy): a run's ``checkpoints/last.pt`` (actor, twin critics, their
     targets and both optimisers) or an ``actor.pt`` (the actor and its target; the critics
@@ -201,6 +204,7 @@ class TrainConfig:
     eval_seed: int | None = None
     eval_first_scenario: int = 0
     stop_at_eval_success: float = 0.0
+    save_eval_actors: bool = True
     init_from: str | None = None
     actor_freeze_frames: int = 0
     checkpoint_every_frames: int = 25_000

@@ -479,6 +479,9 @@ def _periodic_eval(run: _Run, evals: CsvLog) -> float:
                        num_robots=min(k, cfg.eval.num_robots), seed=seed, ltp=cfg.ltp,
                        first_scenario=cfg.train.eval_first_scenario).summary
     run.window.eval_success = summary["success_rate"]
+    if cfg.train.save_eval_actors:
+        save_policy(run.run_dir, cfg, run.learner.actor, counters["frames"],
+                    name=f"actors/actor_{counters['frames']}.pt")
     counters["eval_s"] += time.perf_counter() - t0
     evals.write({"frames": counters["frames"], "updates": run.learner.td3.updates,
                  "train_s": round(train_s, 2), "eval_s": round(counters["eval_s"], 2),
@@ -510,10 +513,11 @@ def _progress_bar(cfg: RunConfig, initial: int):
                 dynamic_ncols=True)
 
 
-def save_policy(run_dir: Path, cfg: RunConfig, actor: torch.nn.Module, frames: int) -> Path:
-    """``actor.pt``: the config and the actor's parameters (what evaluation loads), written
-    atomically."""
-    return save_checkpoint(Path(run_dir) / "actor.pt", {
+def save_policy(run_dir: Path, cfg: RunConfig, actor: torch.nn.Module, frames: int,
+                name: str = "actor.pt") -> Path:
+    """``actor.pt`` (or ``name`` under ``run_dir``): the config and the actor's parameters
+    (what evaluation loads), written atomically."""
+    return save_checkpoint(Path(run_dir) / name, {
         "config": to_dict(cfg), "actor": actor.state_dict(), "frames": frames})
 
 
