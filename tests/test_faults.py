@@ -157,6 +157,9 @@ def test_resume_refuses_changed_settings_in_one_line(tmp_path):
                           "train.torch_threads=1"]), run_dir)["frames"] >= 300
     assert config_changes({"a": {"b": 1}, "resume": False}, {"a": {"b": 2}, "resume": True}) \
         == ["a.b (1 -> 2)"]
+    # a checkpoint from before train.save_eval_actors existed still resumes
+    assert config_changes({"train": {"seed": 0}}, {"train": {"seed": 0,
+                                                             "save_eval_actors": True}}) == []
 
 
 def test_leftovers_of_a_killed_write_are_removed_when_the_run_resumes(tmp_path):

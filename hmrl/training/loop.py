@@ -327,7 +327,8 @@ def train(cfg: RunConfig, run_dir: str | Path) -> dict:
 #: are written; everything else decides what is learned and must match the checkpoint's
 RESUMABLE_CHANGES = ("resume", "train.total_frames", "train.max_wall_minutes",
                      "train.max_episodes", "train.stop_at_eval_success", "train.torch_threads",
-                     "train.checkpoint_every_frames", "train.save_buffer", "logger.", "eval.")
+                     "train.checkpoint_every_frames", "train.save_buffer",
+                     "train.save_eval_actors", "logger.", "eval.")
 
 
 def config_changes(saved: dict, current: dict, prefix: str = "") -> list[str]:
