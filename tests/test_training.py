@@ -360,6 +360,10 @@ def test_evaluation_at_listed_budgets_survives_a_resume_and_collisions_add_up(tm
     final = load_checkpoint(tmp_path / "actor.pt")
     assert early["frames"] == 120 and final["frames"] == 400
     assert any(not torch.equal(early["actor"][k], final["actor"][k]) for k in final["actor"])
+    from hmrl.training.policy import load_actor
+
+    actor = load_actor(tmp_path / "actors" / "actor_120.pt")  # what eval.checkpoint= loads
+    assert all(torch.equal(v, early["actor"][k]) for k, v in actor.state_dict().items())
 
 
 def test_eval_at_frames_must_increase():
