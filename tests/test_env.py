@@ -7,7 +7,7 @@ from tensordict import TensorDict
 from torchrl.envs.utils import check_env_specs
 
 from hmrl.config import ConfigError, from_dict
-from hmrl.envs import EnvConfig, LidarNavEnv, make_env
+from hmrl.envs import EnvConfig, LidarNavEnv, make_env, make_scenario_source
 from hmrl.envs.config import LidarConfig, RobotConfig
 from hmrl.geometry import beam_angles
 
@@ -207,6 +207,7 @@ def test_bad_actions_raise_clear_errors():
     ({"lidar": {"num_beams": 181}}, "multiple"),
     ({"termination": {"goal_radius": -0.3}}, "goal_radius"),
     ({"noise": {"range_std": float("nan")}}, "range_std"),
+    ({"noise": {"stream": "per_robot"}}, "noise.stream"),
     ({"robot": {"wheels": 2}}, "unknown option"),
     ({"out_of_bounds_action": "wrap"}, "out_of_bounds_action"),
     ({"scenario": {"start_clearance": 0.1}}, "start_clearance"),
@@ -318,3 +319,55 @@ def _rewards_and_poses_from(env, actions):
         rewards.append(float(td["reward"][0, 0]))
         poses.append(td["pose"][0].numpy().copy())
     return np.array(rewards), np.array(poses)
+
+
+def _episode_noise_env(n, seed=0, first=0):
+    from hmrl.envs.config import NoiseConfig
+    from hmrl.evaluation import EvaluationScenarios
+
+    cfg = EnvConfig(noise=NoiseConfig(stream="episode"))
+    return LidarNavEnv(n, cfg, EvaluationScenarios(make_scenario_source(cfg.scenario), first),
+                       seed=seed)
+
+
+def test_episode_noise_follows_the_scenario_not_the_robot():
+    # noise.stream=episode: scenario 1 meets the same noise whether it is robot 1 of two or
+    # robot 0 of a one-robot env whose range starts at 1; with the shared stream it does not
+    one, two = _episode_noise_env(1, first=1), _episode_noise_env(2)
+    a, b = one.reset(), two.reset()
+    torch.testing.assert_close(a["lidar", "ranges"][0], b["lidar", "ranges"][1], rtol=0, atol=0)
+    for _ in range(5):
+        a = one.step(a.set("action", torch.tensor([[0.2, 0.5]])))["next"]
+        b = two.step(b.set("action", torch.tensor([[0.9, -0.3], [0.2, 0.5]])))["next"]
+        torch.testing.assert_close(a["pose"][0], b["pose"][1], rtol=0, atol=0)
+        torch.testing.assert_close(a["lidar", "ranges"][0], b["lidar", "ranges"][1],
+                                   rtol=0, atol=0)
+    other_seed = _episode_noise_env(1, seed=1, first=1).reset()
+    assert not torch.equal(other_seed["lidar", "ranges"][0], one.reset()["lidar", "ranges"][0])
+    from hmrl.evaluation import EvaluationScenarios
+
+    shared = [LidarNavEnv(k, EnvConfig(), EvaluationScenarios(make_scenario_source(
+        EnvConfig().scenario), first), seed=0).reset()["lidar", "ranges"][-1]
+        for k, first in ((1, 1), (2, 0))]
+    assert not torch.equal(*shared)
+
+
+def test_episode_noise_state_survives_a_checkpoint():
+    env = _episode_noise_env(2)
+    td = env.reset()
+    for _ in range(3):
+        td = env.step(td.set("action", torch.full((2, 2), 0.3)))["next"]
+    state = env.get_extra_state()
+    def drive(e):
+        return [e.step(td.clone().set("action", torch.full((2, 2), 0.3)))["next"]["lidar", "ranges"]
+                for _ in range(2)]
+
+    ahead = drive(env)
+    again = _episode_noise_env(2, seed=5)
+    again.set_extra_state(state)
+    replay = drive(again)
+    torch.testing.assert_close(ahead, replay, rtol=0, atol=0)
+    shared = LidarNavEnv(2, seed=0)
+    shared.reset()
+    with pytest.raises(ValueError, match="noise.stream"):
+        env.set_rng_state(shared.rng_state())

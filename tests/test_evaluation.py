@@ -136,3 +136,23 @@ def test_finished_episodes_are_kept_while_an_evaluation_runs(tmp_path, monkeypat
     monkeypatch.setattr(hmrl.evaluation, "evaluate", real)
     evaluate_run(cfg, tmp_path)  # a complete rerun: the final files, no partial one
     assert (tmp_path / "summary.json").exists() and not (tmp_path / PARTIAL_EPISODES).exists()
+
+
+def test_episode_noise_pairs_episodes_for_any_robot_count():
+    # with env noise on: noise.stream=episode makes every episode depend on its scenario and
+    # the seed alone, so the rows match whatever the robot count (the shared stream does not)
+    from hmrl.envs.config import NoiseConfig
+
+    keys = ("outcome", "steps", "return", "path_length")
+    policy = ConstantPolicy((0.6, 0.2))
+
+    def rows(stream, robots, seed=0):
+        cfg = EnvConfig(noise=NoiseConfig(stream=stream),
+                        termination=TerminationConfig(max_steps=60))
+        result = evaluate(policy, cfg, epochs=1, episodes_per_epoch=6, num_robots=robots,
+                          seed=seed)
+        return [[ep[k] for k in keys] for ep in result.episodes]
+
+    assert rows("episode", 1) == rows("episode", 4)
+    assert rows("shared", 1) != rows("shared", 4)
+    assert rows("episode", 4) != rows("episode", 4, seed=1)

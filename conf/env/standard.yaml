@@ -19,6 +19,7 @@ noise:                 # Table 1: N_i in [-0.2, 0.2], read as std 0.1 clipped at
   range_clip: 0.2
   action_std: 0.1
   action_clip: 0.2
+  stream: shared       # or episode: each evaluation scenario its own noise (exact pairing; docs/benchmark.md)
 termination:
   goal_radius: 0.3     # delta_D
   collision_range: 0.35

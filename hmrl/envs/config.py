@@ -65,6 +65,10 @@ class LidarConfig:
             raise ValueError("lidar.num_threads must be >= 0 and lidar.cylinder_segments >= 8")
 
 
+#: how noise is drawn (:class:`NoiseConfig`)
+NOISE_STREAMS = ("shared", "episode")
+
+
 @dataclass(frozen=True)
 class NoiseConfig:
     """Gaussian noise N_i of the paper's Table 1, clipped to +-clip.
@@ -72,18 +76,30 @@ class NoiseConfig:
     Table 1 gives N_i in [-0.2, 0.2]; we read it as a Gaussian with std 0.1 clipped at
     +-0.2 (two standard deviations), on the observed ranges (m) and on the executed
     (v m/s, omega rad/s). Termination and reward use the true ranges.
+
+    ``stream``: where the draws come from. ``shared`` (the default, and what every result
+    before it was measured with): one generator for all robots, so the noise an episode
+    meets depends on when the other robots' episodes ended. ``episode``: every episode has
+    its own generator, seeded by the env seed and the episode's scenario index (evaluation
+    scenario j; in training, where scenarios have no index, the robot and its episode
+    count): two systems evaluated with the same seed meet the same noise, step by step, on
+    every scenario, so their episodes pair exactly and differ only where the systems act
+    differently (docs/benchmark.md, "Paired noise").
     """
 
     range_std: float = 0.1
     range_clip: float = 0.2
     action_std: float = 0.1
     action_clip: float = 0.2
+    stream: str = "shared"
 
     def __post_init__(self) -> None:
         for name in ("range_std", "range_clip", "action_std", "action_clip"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise ValueError(f"noise.{name} must be a finite number >= 0, got {value!r}")
+        if self.stream not in NOISE_STREAMS:
+            raise ValueError(f"noise.stream must be one of {NOISE_STREAMS}, got {self.stream!r}")
 
 
 @dataclass(frozen=True)

@@ -53,6 +53,8 @@ __all__ = ["LidarNavEnv"]
 # padding rows: degenerate obstacles far outside every arena
 _BOX_PAD = np.array([1.0e6, 1.0e6, 0.0, 0.0, 0.0])
 _CYLINDER_PAD = np.array([1.0e6, 1.0e6, 0.0])
+#: spawn-key namespace of the per-episode noise generators (``noise.stream=episode``)
+_NOISE_NAMESPACE = 0x4E_4F_49_53  # "NOIS"
 #: cell size (m) of the path-distance field of the progress term (as the planner's SPL grid)
 _FIELD_RESOLUTION = 0.1
 
@@ -156,14 +158,32 @@ class LidarNavEnv(EnvBase):
 
     # ------------------------------------------------------------------ seeding
     def _set_seed(self, seed: int | None) -> None:
-        children = np.random.SeedSequence(seed).spawn(self.num_robots + 1)
+        root = np.random.SeedSequence(seed)
+        children = root.spawn(self.num_robots + 1)
         self._scenario_rngs = [np.random.default_rng(c) for c in children[:-1]]
         self._noise_rng = np.random.default_rng(children[-1])
+        # noise.stream=episode: one generator per running episode (see _episode_noise)
+        self._noise_entropy = root.entropy
+        self._episode_rngs: list[np.random.Generator | None] = [None] * self.num_robots
+        self._episodes_begun = np.zeros(self.num_robots, dtype=np.int64)
+
+    def _episode_noise(self, i: int, scenario: Scenario) -> np.random.Generator:
+        """Robot i's noise generator for the episode of ``scenario`` (``noise.stream=episode``):
+        keyed by the scenario's index when it has one (evaluation: the same noise for every
+        system on scenario j), else by the robot and its episode count."""
+        key = ((_NOISE_NAMESPACE, 0, scenario.index) if scenario.index is not None
+               else (_NOISE_NAMESPACE, 1, i, int(self._episodes_begun[i])))
+        return np.random.default_rng(np.random.SeedSequence(self._noise_entropy, spawn_key=key))
 
     def rng_state(self) -> dict:
         """The scenario and noise generators' states (for checkpoints)."""
-        return {"scenario": [g.bit_generator.state for g in self._scenario_rngs],
-                "noise": self._noise_rng.bit_generator.state}
+        state = {"scenario": [g.bit_generator.state for g in self._scenario_rngs],
+                 "noise": self._noise_rng.bit_generator.state}
+        if self.config.noise.stream == "episode":
+            state["episode_noise"] = [None if g is None else g.bit_generator.state
+                                      for g in self._episode_rngs]
+            state["episodes_begun"] = self._episodes_begun.copy()
+        return state
 
     def set_rng_state(self, state: dict) -> None:
         if len(state["scenario"]) != self.num_robots:
@@ -172,6 +192,16 @@ class LidarNavEnv(EnvBase):
         for g, s in zip(self._scenario_rngs, state["scenario"], strict=True):
             g.bit_generator.state = s
         self._noise_rng.bit_generator.state = state["noise"]
+        if self.config.noise.stream == "episode":
+            if "episode_noise" not in state:
+                raise ValueError("RNG state has no per-episode noise generators: it was saved "
+                                 "with noise.stream=shared, this env has noise.stream=episode")
+            for i, s in enumerate(state["episode_noise"]):
+                self._episode_rngs[i] = None
+                if s is not None:
+                    self._episode_rngs[i] = np.random.default_rng()
+                    self._episode_rngs[i].bit_generator.state = s
+            self._episodes_begun = np.asarray(state["episodes_begun"], dtype=np.int64).copy()
 
     # ------------------------------------------------------------------ run state
     _STATE = ("_pose", "_goal", "_last_cmd", "_queue", "_steps", "_ranges", "_flags")
@@ -242,16 +272,22 @@ class LidarNavEnv(EnvBase):
         pose = self._pose[idx]
         return self.world.cast(idx, pose[:, :2], pose[:, 2:3] + self._beam_angles)
 
-    def _noisy(self, value: np.ndarray, std: float, clip: float) -> np.ndarray:
+    def _noisy(self, value: np.ndarray, std: float, clip: float, idx: np.ndarray) -> np.ndarray:
+        """``value`` ``[len(idx), ...]`` (rows: the robots ``idx``) plus clipped Gaussian noise."""
         if std == 0:
             return value
-        noise = self._noise_rng.standard_normal(value.shape) * std
+        if self.config.noise.stream == "episode":
+            noise = np.stack([self._episode_rngs[i].standard_normal(value.shape[1:])
+                              for i in idx]) * std
+        else:
+            noise = self._noise_rng.standard_normal(value.shape) * std
         return value + np.clip(noise, -clip, clip)
 
     def _observe(self, idx: np.ndarray, true_ranges: np.ndarray) -> None:
         noise = self.config.noise
-        self._ranges[idx] = np.clip(self._noisy(true_ranges, noise.range_std, noise.range_clip),
-                                    0.0, self.config.lidar.max_range)
+        self._ranges[idx] = np.clip(
+            self._noisy(true_ranges, noise.range_std, noise.range_clip, idx),
+            0.0, self.config.lidar.max_range)
 
     # ------------------------------------------------------------------ TorchRL API
     def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
@@ -264,6 +300,9 @@ class LidarNavEnv(EnvBase):
         for i in idx:
             scenario = self.scenario_source.sample(self._scenario_rngs[i])
             self.scenarios[i] = scenario
+            if self.config.noise.stream == "episode":
+                self._episode_rngs[i] = self._episode_noise(int(i), scenario)
+                self._episodes_begun[i] += 1
             self._install_arena(int(i), scenario.arena)
             self._pose[i] = scenario.start
             self._goal[i] = scenario.goal
@@ -293,7 +332,7 @@ class LidarNavEnv(EnvBase):
             self._queue[:, -1] = command
         else:
             executed = command
-        executed = self._noisy(executed, cfg.noise.action_std, cfg.noise.action_clip)
+        executed = self._noisy(executed, cfg.noise.action_std, cfg.noise.action_clip, self._all)
         executed[:, 0] = np.clip(executed[:, 0], 0.0, cfg.robot.v_max)
         executed[:, 1] = np.clip(executed[:, 1], -cfg.robot.w_max, cfg.robot.w_max)
         self._pose = unicycle_step(self._pose, executed, cfg.robot.dt)
