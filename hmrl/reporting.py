@@ -332,17 +332,25 @@ class Paired:
     a_only: int
     b_only: int
     differences: list[float]
+    #: episodes whose outcome, steps and return are the same in both: with
+    #: ``env.noise.stream=episode`` the episodes where the two systems never acted differently
+    alike: int = 0
 
     @property
     def p_value(self) -> float:
         return sign_test(self.a_only, self.b_only)
 
 
-def _successes(record: EvalRecord) -> dict[int, bool]:
+def _by_episode(record: EvalRecord) -> dict[int, dict]:
     rows = _episodes(record)
     if rows is None:
         raise ValueError(f"{record.path}: no episodes.csv to pair episodes with")
-    return {int(r["episode"]): r["outcome"] == "success" for r in rows}
+    return {int(r["episode"]): r for r in rows}
+
+
+def _alike(a: dict, b: dict) -> bool:
+    """The same episode in two evaluations ran the same way (outcome, steps, return)."""
+    return all(a.get(k) == b.get(k) for k in ("outcome", "steps", "return"))
 
 
 def paired_comparison(records: list[EvalRecord], a: str, b: str, arena: str) -> Paired:
@@ -352,18 +360,21 @@ def paired_comparison(records: list[EvalRecord], a: str, b: str, arena: str) -> 
     seeds = sorted(s for (label, s) in by_seed if label == a and (b, s) in by_seed)
     if not seeds:
         raise ValueError(f"no seed with both {a!r} and {b!r} evaluated on {arena!r}")
-    episodes = a_only = b_only = 0
+    episodes = a_only = b_only = alike = 0
     differences = []
     for seed in seeds:
-        sa, sb = _successes(by_seed[a, seed]), _successes(by_seed[b, seed])
-        common = sorted(sa.keys() & sb.keys())
+        ra, rb = _by_episode(by_seed[a, seed]), _by_episode(by_seed[b, seed])
+        common = sorted(ra.keys() & rb.keys())
         if not common:
             raise ValueError(f"{a} and {b} (seed {seed}, {arena}) share no episode")
+        sa = {j: ra[j]["outcome"] == "success" for j in common}
+        sb = {j: rb[j]["outcome"] == "success" for j in common}
         episodes += len(common)
         a_only += sum(sa[j] and not sb[j] for j in common)
         b_only += sum(sb[j] and not sa[j] for j in common)
+        alike += sum(_alike(ra[j], rb[j]) for j in common)
         differences.append(sum(sa[j] - sb[j] for j in common) / len(common))
-    return Paired(a, b, arena, seeds, episodes, a_only, b_only, differences)
+    return Paired(a, b, arena, seeds, episodes, a_only, b_only, differences, alike)
 
 
 def family_mean(pairs: list[Paired]) -> Paired:
@@ -383,22 +394,26 @@ def family_mean(pairs: list[Paired]) -> Paired:
     differences = [statistics.fmean(p.differences[i] for p in pairs) for i in range(len(seeds))]
     return Paired(a, b, f"mean of {len(pairs)} families", list(seeds),
                   sum(p.episodes for p in pairs), sum(p.a_only for p in pairs),
-                  sum(p.b_only for p in pairs), differences)
+                  sum(p.b_only for p in pairs), differences, sum(p.alike for p in pairs))
 
 
-def paired_table(pairs: list[Paired]) -> str:
+def paired_table(pairs: list[Paired], alike: bool = False) -> str:
     """Markdown table of paired comparisons (success differences in percentage points). The
     interval over seeds is the test of the training recipe (seeds vary); the sign test pools the
-    episodes of the given policies and ignores that variation."""
+    episodes of the given policies and ignores that variation. ``alike``: add the count of
+    episodes that ran the same way in both (meaningful with ``env.noise.stream=episode``,
+    where the rest are the episodes in which the systems acted differently)."""
+    extra = " episodes alike |" if alike else ""
     lines = ["| a vs b | arena | seeds | paired episodes | a - b per seed (points) | "
              "mean a - b [95 % CI over seeds] | only a solved | only b solved | "
-             "sign test p (episodes pooled) |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "sign test p (episodes pooled) |" + extra,
+             "|---|---|---|---|---|---|---|---|---|" + ("---|" if alike else "")]
     for p in pairs:
         diffs = " / ".join(f"{100 * d:+.1f}" for d in p.differences)
         ci = _fmt_diff([100 * d for d in p.differences])
         lines.append(f"| {p.a} vs {p.b} | {p.arena} | {len(p.seeds)} | {p.episodes} | {diffs} | "
-                     f"{ci} | {p.a_only} | {p.b_only} | {p.p_value:.3g} |")
+                     f"{ci} | {p.a_only} | {p.b_only} | {p.p_value:.3g} |"
+                     + (f" {p.alike} |" if alike else ""))
     return "\n".join(lines) + "\n"
 
 

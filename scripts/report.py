@@ -56,6 +56,9 @@ def main(argv: list[str] | None = None) -> int:
                              "over them (per seed; interval over seeds)")
     parser.add_argument("--paired-only", action="store_true",
                         help="print only the --paired table")
+    parser.add_argument("--alike", action="store_true",
+                        help="with --paired: a column counting the episodes that ran the same "
+                             "way in both (outcome, steps, return; env.noise.stream=episode)")
     parser.add_argument("--write", default=None, help="markdown file to update")
     parser.add_argument("--block", default="report",
                         help="marker name: <!-- BLOCK:start --> ... <!-- BLOCK:end -->")
@@ -123,7 +126,8 @@ def main(argv: list[str] | None = None) -> int:
             print(f"report: --paired {spec}: {err}", file=sys.stderr)
             return 1
     if pairs:
-        table = paired_table(pairs) if args.paired_only else table + "\n" + paired_table(pairs)
+        paired = paired_table(pairs, alike=args.alike)
+        table = paired if args.paired_only else table + "\n" + paired
     print(table)
     if args.write:
         write_between_markers(args.write, table, args.block)

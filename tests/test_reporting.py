@@ -145,6 +145,10 @@ def test_paired_comparison_pools_common_seeds_episode_by_episode(tmp_path):
     half = 100 * 12.706 * statistics.stdev([0.5, 0.0]) / math.sqrt(2)
     row = f"| a vs b | trap | 2 | 8 | +50.0 / +0.0 | +25.0 [{25 - half:+.1f}, {25 + half:+.1f}] |"
     assert row + " 3 | 1 | 0.625 |" in paired_table([pair])
+    # alike: same outcome, steps and return (fake_eval's steps are 10 + j in both): seed 0
+    # episodes 0 and 2, seed 1 episodes 1 and 3
+    assert pair.alike == 4
+    assert row + " 3 | 1 | 0.625 | 4 |" in paired_table([pair], alike=True)
     with pytest.raises(ValueError, match="no seed with both"):
         paired_comparison(load_evaluations(tmp_path), "a", "missing", "trap")
     out = subprocess.run([sys.executable, str(ROOT / "scripts/report.py"), "--results",
@@ -321,6 +325,7 @@ def test_family_mean_averages_each_seed_over_families_and_needs_the_same_seeds(t
     assert mean.arena == "mean of 2 families" and mean.seeds == [0, 1]
     assert mean.differences == [0.0, 0.5]  # seed 0: (50 - 50) / 2, seed 1: (0 + 100) / 2
     assert (mean.episodes, mean.a_only, mean.b_only) == (12, 5, 2)
+    assert mean.alike == 4 + 1  # rooms: 0 and 2 / 1 and 3; maze: seed 0 episode 1
     assert "| a vs b | mean of 2 families | 2 | 12 | +0.0 / +50.0 |" in paired_table([mean])
     fake_eval(tmp_path / "a_seed2/eval_maze", [s, s])
     fake_eval(tmp_path / "b_seed2/eval_maze", [s, s])
