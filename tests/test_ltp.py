@@ -564,6 +564,39 @@ def test_standing_in_one_place_stalls_with_still_steps(still_steps):
     with pytest.raises(ValueError, match="ltp.still_distance"):
         LTPConfig(still_distance=0.0)
 
+@pytest.mark.parametrize("goal_turn", [0.0, 0.3])
+def test_turning_towards_a_goal_behind_is_not_a_stall_with_stall_goal_turn(goal_turn):
+    """stall_goal_turn: a robot turning in place towards a goal behind it pauses both stall
+    counts (no arming, however long the turn); turning away from the goal still stalls at
+    the usual pace; 0 leaves both rules as they were."""
+    arena = make_arena(half=6.0)
+    config = LTPConfig(engage="stalled", stall_steps=5, stall_progress=0.2, still_steps=4,
+                       stall_goal_turn=goal_turn)
+    env, transform = ltp_env(arena, (-3.0, 0.0, math.pi), (4.0, 0.0), config=config)
+    td = env.reset()
+    armed = []
+    for _ in range(29):  # turning in place at 1 rad/s from facing away to facing the goal
+        td["action"] = torch.tensor([[-1.0, 1.0]])
+        td = env.step(td)["next"]
+        armed.append(bool(td["ltp", "armed"][0]))
+    assert abs(float(td["ltp", "global_goal_polar"][0, 1])) < 0.4
+    if goal_turn:
+        assert not any(armed)
+        assert int(transform._since[0]) <= 2  # the step of latency and the last one
+    else:
+        assert armed[3:] == [True] * 26
+    env2, _ = ltp_env(arena, (-3.0, 0.0, 0.0), (4.0, 0.0), config=config)
+    td = env2.reset()
+    armed = []
+    for _ in range(8):  # turning away from the goal ahead
+        td["action"] = torch.tensor([[-1.0, 1.0]])
+        td = env2.step(td)["next"]
+        armed.append(bool(td["ltp", "armed"][0]))
+    assert armed == [False] * 3 + [True] * 5
+    with pytest.raises(ValueError, match="ltp.stall_goal_turn"):
+        LTPConfig(stall_goal_turn=-0.1)
+
+
 # walls 1.7 m ahead: just beyond the 1.5 m of a free close-range sector, so its point lies
 # 0.2 m from the wall. A 0.9 m door (y 0.5 .. 1.4); an inside corner; a dead end 2.4 m wide.
 NEAR_DOOR = [((1.7, -20), (1.7, 0.5)), ((1.7, 1.4), (1.7, 20)), ((8, -6), (8, 6))]

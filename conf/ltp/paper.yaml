@@ -35,6 +35,7 @@ engage: always                    # always (Algorithm 2) | stalled: only once th
 stall_steps: 50                   # steps without stall_progress m of new progress before LTPs engage
 stall_progress: 0.2               # m
 stall_release: true               # stalled: LTPs stop at the next new progress (false: stay on)
+stall_goal_turn: 0.0              # > 0 (rad): steps turning towards a goal this far off the heading pause both stall counts (off)
 still_steps: 0                    # > 0 (stalled): also stalled once the robot stayed within
 still_distance: 0.1               #   still_distance m of one place for that many steps (off)
 block_distance: 0.0               # > 0 m (stalled): also stalled while an obstacle lies that near on the straight way to the goal

@@ -8,6 +8,11 @@ from dataclasses import dataclass
 __all__ = ["LTPConfig"]
 
 
+#: rad per step: the least turn towards the goal that ``stall_goal_turn`` counts as turning
+#: (twice the yaw noise of one step: action noise 0.1 rad/s x dt 0.1 s = 0.01 rad)
+GOAL_TURN_MIN = 0.02
+
+
 @dataclass(frozen=True)
 class LTPConfig:
     """Angles in rad, distances in m, budgets in control steps. ``enabled``: whether runs use
@@ -50,7 +55,13 @@ class LTPConfig:
     much nearer than ever, else for the rest of the episode). ``still_steps`` > 0 (stalled
     only): the robot also counts as stalled once it has stayed within ``still_distance`` m of
     one place for that many consecutive steps (turning in place counts as staying), and LTPs
-    then drive until the same next new progress (0: off). ``block_distance`` > 0 (stalled
+    then drive until the same next new progress (0: off). ``stall_goal_turn`` > 0 (rad;
+    stalled only): a step in which the robot turned towards the global goal by more than the
+    action noise (``GOAL_TURN_MIN`` rad) while the goal lay more than this angle off its
+    heading counts neither towards ``stall_steps`` nor towards ``still_steps`` (the counts
+    pause; they are not reset, so a robot circling in place still stalls, half as fast): a
+    robot turning round towards a goal behind it, as at the start of an episode, is making
+    progress in heading, not stalling (0: off, as before). ``block_distance`` > 0 (stalled
     only): the robot also counts as stalled while the goal is in the field of view and a
     return lies within that many m ahead in the corridor of half-width ``corridor`` towards
     it (driving straight at the goal meets an obstacle that soon), LTPs again driving until
@@ -109,6 +120,7 @@ class LTPConfig:
     stall_steps: int = 50
     stall_progress: float = 0.2
     stall_release: bool = True
+    stall_goal_turn: float = 0.0
     still_steps: int = 0
     still_distance: float = 0.1
     block_distance: float = 0.0
@@ -134,8 +146,8 @@ class LTPConfig:
                 raise ValueError(f"ltp.{name} must be > 0, got {getattr(self, name)}")
         for name in ("obstacle_clearance", "direct_distance", "corridor", "w1", "w2",
                      "near_distance", "switch_margin", "sight_clearance", "map_inflation",
-                     "freeze_steps", "still_steps", "turn_angle", "turn_clearance",
-                     "block_distance"):
+                     "freeze_steps", "still_steps", "stall_goal_turn", "turn_angle",
+                     "turn_clearance", "block_distance"):
             if getattr(self, name) < 0:
                 raise ValueError(f"ltp.{name} must be >= 0, got {getattr(self, name)}")
         if self.gap_target not in ("edge_midpoint", "opening"):

@@ -45,7 +45,7 @@ from hmrl.ltp.candidates import (
     pull_back,
     sector_candidates,
 )
-from hmrl.ltp.config import LTPConfig
+from hmrl.ltp.config import GOAL_TURN_MIN, LTPConfig
 from hmrl.ltp.heuristic import (
     first_in_sight,
     goal_blocked,
@@ -71,7 +71,8 @@ _OUT = ("candidates", "scores", "shown", "in_sight", "selected", "engaged", "arm
 #: per-robot decision state besides the two memories (attributes ``_<name>``)
 _DECISION_STATE = ("selected", "steps_on", "human", "shown", "shown_ok", "best", "since",
                    "armed", "seen", "origin", "field", "has_field", "field_age", "map_changed",
-                   "anchor", "still", "rest_anchor", "rest", "turning", "turned")
+                   "anchor", "still", "rest_anchor", "rest", "turning", "turned",
+                   "still_stall", "goal_bearing")
 
 
 class LTPGoal(Transform):
@@ -154,6 +155,10 @@ class LTPGoal(Transform):
         # how many steps
         self._rest_anchor = torch.full((n, 2), torch.nan)
         self._rest = torch.zeros(n, dtype=torch.int64)
+        # stall_goal_turn: the steps in place that count as a stall (those not spent turning
+        # towards the goal), and the goal's last |bearing| (rad; NaN until the first update)
+        self._still_stall = torch.zeros(n, dtype=torch.int64)
+        self._goal_bearing = torch.full((n,), torch.nan)
         # turn_angle: the turn in place in progress (-1 / 0 / +1) and whether the target in
         # force has had its turn
         self._turning = torch.zeros(n)
@@ -237,11 +242,12 @@ class LTPGoal(Transform):
         alive[alive.clone()] = mem.valid[rows[alive], self._human[alive]]
         # 4. scores, the top k, and the decision
         to_goal = torch.linalg.vector_norm(goal - pose[:, :2], dim=-1)
+        pausing = self._turning_to_goal(pose, goal)
         if cfg.still_steps > 0 or cfg.turn_angle > 0:
-            self._track_rest(pose)
+            self._track_rest(pose, pausing)
         blocked = goal_blocked(ranges, beams, pose, goal, cfg.block_distance, cfg.corridor) \
             if cfg.block_distance > 0 else None
-        self._armed = self._stalled(to_goal, blocked)
+        self._armed = self._stalled(to_goal, blocked, pausing)
         d_g = self._map_goal_distance(pose, goal, hits, hit_ok) \
             if cfg.goal_distance == "revealed" else None
         scores = ltp_scores(mem.xy, pose, goal, mem.near_obstacle, cfg.w1, cfg.w2,
@@ -390,30 +396,51 @@ class LTPGoal(Transform):
                 self._turning[i] = 0.0
                 self._steps_on[i] = cfg.step_budget
 
-    def _track_rest(self, pose: torch.Tensor) -> None:
+    def _turning_to_goal(self, pose: torch.Tensor, goal: torch.Tensor) -> torch.Tensor | None:
+        """``stall_goal_turn``: True [N] where, since the last step, the robot turned towards
+        the global goal ``goal`` [N, 2] (world, m) by more than ``GOAL_TURN_MIN`` rad while it
+        lay more than ``stall_goal_turn`` rad off the heading; None when the option is off."""
+        cfg = self.config
+        if cfg.stall_goal_turn <= 0 or cfg.engage == "always":
+            return None
+        bearing = goal_polar(pose, goal)[:, 1].abs()
+        towards = (self._goal_bearing > cfg.stall_goal_turn) & (
+            bearing < self._goal_bearing - GOAL_TURN_MIN)
+        self._goal_bearing = bearing
+        return towards
+
+    def _track_rest(self, pose: torch.Tensor, pausing: torch.Tensor | None = None) -> None:
         """Counts the steps the robot has stayed within ``still_distance`` m of one place
-        (turning in place included) from the pose [N, 3]; moving farther re-anchors there."""
+        (turning in place included) from the pose [N, 3]; moving farther re-anchors there.
+        With ``pausing`` [N] (:meth:`_turning_to_goal`), also the steps in place that count
+        as a stall: those steps in place not spent turning towards the goal."""
         cfg = self.config
         moved = torch.linalg.vector_norm(pose[:, :2] - self._rest_anchor, dim=-1)
         rest = moved < cfg.still_distance
         self._rest = torch.where(rest, self._rest + 1, 0)
         self._rest_anchor = torch.where(rest[:, None], self._rest_anchor, pose[:, :2])
+        if pausing is not None:
+            self._still_stall = torch.where(rest, self._still_stall + (~pausing).long(), 0)
 
-    def _stalled(self, to_goal: torch.Tensor, blocked: torch.Tensor | None = None
-                 ) -> torch.Tensor:
+    def _stalled(self, to_goal: torch.Tensor, blocked: torch.Tensor | None = None,
+                 pausing: torch.Tensor | None = None) -> torch.Tensor:
         """Updates the progress record with this step's goal distance ``to_goal`` [N] (m);
         True where LTPs may drive this step (every robot with ``engage=always``); with
         ``still_steps``, also where the rest record (:meth:`_track_rest`) is that long; with
-        ``block_distance``, also where ``blocked`` [N] (:func:`goal_blocked`)."""
+        ``block_distance``, also where ``blocked`` [N] (:func:`goal_blocked`). Where
+        ``pausing`` [N] (``stall_goal_turn``: turning towards the goal), the steps without
+        progress do not count up."""
         cfg = self.config
         if cfg.engage == "always":  # no bookkeeping on the hot path when it decides nothing
             return torch.ones_like(self._armed)
         improved = to_goal < self._best - cfg.stall_progress
         self._best = torch.where(improved, to_goal, self._best)
-        self._since = torch.where(improved, 0, self._since + 1)
+        step = 1 if pausing is None else (~pausing).long()
+        self._since = torch.where(improved, 0, self._since + step)
         stalled = self._since >= cfg.stall_steps
         if cfg.still_steps > 0:  # standing (or turning) in one place stalls as well
-            stalled = stalled | (self._rest >= cfg.still_steps)
+            in_place = self._rest if pausing is None else self._still_stall
+            stalled = stalled | (in_place >= cfg.still_steps)
         if blocked is not None:  # so does heading for an obstacle on the way to the goal
             stalled = stalled | blocked
         if cfg.still_steps > 0 or blocked is not None:
