@@ -16,8 +16,14 @@ ended in a collision and how many of them ended turning in place
 (:func:`hmrl.ltp.diagnosis.ends_turning_in_place`: < 0.1 m moved, > 0.3 rad turned over the
 last 5 steps).
 
+``--engagement`` prints another table instead: per family and system, the episodes in
+which an LTP drove, how many of them it first did before the robot had got 0.3 m from its
+start (:func:`hmrl.ltp.diagnosis.first_engagement`: taking over during the turn-round at
+the start), and the median step of the first engagement.
+
 Run: ``python scripts/trap_events.py LABEL=DIR[,DIR...] [LABEL=DIR ...]
-[--families cul_de_sac rooms ...] [--collisions] [--write docs/ltp.md --block trap_events]``
+[--families cul_de_sac rooms ...] [--collisions | --engagement]
+[--write docs/ltp.md --block trap_events]``
 (several folders per label: one per training seed, pooled).
 """
 
@@ -78,6 +84,29 @@ def _collision_row(label: str, family: str, folders: list[Path]) -> str | None:
     return f"| {family} | {label} | {episodes} | {collisions} | {turning} |"
 
 
+def _engagement_row(label: str, family: str, folders: list[Path]) -> str | None:
+    from hmrl.evaluation import read_traces
+    from hmrl.ltp.diagnosis import first_engagement
+
+    firsts, at_start, episodes = [], 0, 0
+    for folder in folders:
+        path = folder / f"eval_{family}" / "traces.npz"
+        if not path.exists():
+            raise SystemExit(f"error: {path} missing: evaluate with eval.trace=true")
+        for trace in read_traces(path):
+            episodes += 1
+            step, start = first_engagement(trace)
+            if step is not None:
+                firsts.append(step)
+                at_start += start
+    if not episodes:
+        return None
+    n = len(firsts)
+    median = f"{np.median(firsts):.0f}" if n else ""
+    return (f"| {family} | {label} | {episodes} | {100 * n / episodes:.1f} | "
+            f"{100 * at_start / episodes:.1f} | {median} |")
+
+
 def main(argv: list[str] | None = None) -> None:
     from hmrl.reporting import write_between_markers
 
@@ -87,6 +116,8 @@ def main(argv: list[str] | None = None) -> None:
                         default=["cul_de_sac", "rooms", "office", "clutter", "maze"])
     parser.add_argument("--collisions", action="store_true",
                         help="count the collisions that ended turning in place instead")
+    parser.add_argument("--engagement", action="store_true",
+                        help="when LTPs first drove (at the start or later) instead")
     parser.add_argument("--write", type=Path)
     parser.add_argument("--block", default="trap_events")
     args = parser.parse_args(argv)
@@ -100,6 +131,10 @@ def main(argv: list[str] | None = None) -> None:
         lines = ["| family | system | episodes | collisions | of them turning in place |",
                  "|---|---|---|---|---|"]
         make_row = _collision_row
+    elif args.engagement:
+        lines = ["| family | system | episodes | an LTP drove % | first at the start % | "
+                 "median first step |", "|---|---|---|---|---|---|"]
+        make_row = _engagement_row
     else:
         lines = ["| family | system | episodes | times trapped / 100 ep | frozen % | "
                  "turning % | back and forth % | LTP drove >= half the window % | "

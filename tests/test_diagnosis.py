@@ -133,3 +133,18 @@ def test_ends_turning_in_place_by_hand():
     assert not ends_turning_in_place(drive)
     assert not ends_turning_in_place(trace([1.0] * 8, [0.0] * 8))
     assert not ends_turning_in_place(trace([1.0] * 3, [0.0, 1.0, 2.0]))
+
+
+def test_first_engagement_tells_the_start_from_later():
+    """The first step an LTP drove, and whether the robot was still within 0.3 m of its
+    start then (a take-over during the turn-round at the start)."""
+    from hmrl.ltp.diagnosis import first_engagement
+
+    assert first_engagement(_trace([0.0] * 5, (1, 0), False)) == (None, False)
+    at_start = _trace([0.0, 0.0, 0.05, 0.1, 0.5, 1.0], (1, 0), False)
+    at_start["engaged"][3:] = True
+    assert first_engagement(at_start) == (3, True)
+    later = _trace([0.0, 0.1, 0.2, 0.3, 0.4, 0.5], (1, 0), False)
+    later["engaged"][4] = True
+    assert first_engagement(later) == (4, False)
+    assert first_engagement(later, start_radius=0.5) == (4, True)

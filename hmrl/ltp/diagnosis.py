@@ -161,3 +161,16 @@ def ends_turning_in_place(trace: dict, steps: int = 5, moved: float = 0.1,
     first, last = pose[-1 - steps], pose[-1]
     return bool(np.linalg.norm(last[:2] - first[:2]) < moved
                 and abs(wrap_angle(last[2] - first[2])) > turned)
+
+
+def first_engagement(trace: dict, start_radius: float = 0.3) -> tuple[int | None, bool]:
+    """The first step of an episode at which an LTP drove (None: never) and whether it came
+    before the robot had got ``start_radius`` m from its start position (an LTP taking over
+    while the robot turns round at the start, not where it is held later)."""
+    engaged = np.asarray(trace["engaged"], bool)
+    if not engaged.any():
+        return None, False
+    step = int(np.argmax(engaged))
+    pose = np.asarray(trace["pose"], float)
+    moved = np.linalg.norm(pose[:step + 1, :2] - pose[0, :2], axis=-1).max()
+    return step, bool(moved < start_radius)
