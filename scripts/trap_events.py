@@ -19,7 +19,8 @@ last 5 steps).
 ``--engagement`` prints another table instead: per family and system, the episodes in
 which an LTP drove, how many of them it first did before the robot had got 0.3 m from its
 start (:func:`hmrl.ltp.diagnosis.first_engagement`: taking over during the turn-round at
-the start), and the median step of the first engagement.
+the start), and the median step of the first engagement; folders evaluated without traces
+give only the first of these (from ``episodes.csv``) and leave the others blank.
 
 Run: ``python scripts/trap_events.py LABEL=DIR[,DIR...] [LABEL=DIR ...]
 [--families cul_de_sac rooms ...] [--collisions | --engagement]
@@ -87,24 +88,32 @@ def _collision_row(label: str, family: str, folders: list[Path]) -> str | None:
 def _engagement_row(label: str, family: str, folders: list[Path]) -> str | None:
     from hmrl.evaluation import read_traces
     from hmrl.ltp.diagnosis import first_engagement
+    from hmrl.reporting import read_csv
 
-    firsts, at_start, episodes = [], 0, 0
+    firsts, at_start, episodes, drove, traced = [], 0, 0, 0, True
     for folder in folders:
         path = folder / f"eval_{family}" / "traces.npz"
-        if not path.exists():
-            raise SystemExit(f"error: {path} missing: evaluate with eval.trace=true")
+        if not path.exists():  # without traces: only the share of episodes an LTP drove in
+            rows = read_csv(folder / f"eval_{family}" / "episodes.csv")
+            if rows and "ltp_share" not in rows[0]:
+                raise SystemExit(f"error: {folder / f'eval_{family}'} is no LTP evaluation")
+            episodes += len(rows)
+            drove += sum(float(r["ltp_share"]) > 0 for r in rows)
+            traced = False
+            continue
         for trace in read_traces(path):
             episodes += 1
             step, start = first_engagement(trace)
             if step is not None:
+                drove += 1
                 firsts.append(step)
                 at_start += start
     if not episodes:
         return None
-    n = len(firsts)
-    median = f"{np.median(firsts):.0f}" if n else ""
-    return (f"| {family} | {label} | {episodes} | {100 * n / episodes:.1f} | "
-            f"{100 * at_start / episodes:.1f} | {median} |")
+    median = f"{np.median(firsts):.0f}" if traced and firsts else ""
+    start = f"{100 * at_start / episodes:.1f}" if traced else ""
+    return (f"| {family} | {label} | {episodes} | {100 * drove / episodes:.1f} | {start} | "
+            f"{median} |")
 
 
 def main(argv: list[str] | None = None) -> None:
