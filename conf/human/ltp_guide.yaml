@@ -9,7 +9,9 @@ simulated:
   ltp_guidance: true
   ltp_decision_every: 10   # steps between looks at the numbered list (1 s)
   ltp_error_rate: 0.1      # presses a random shown number instead
-  ltp_when: stalled        # looks only while LTPs may drive (the robot has stalled); alert: only while the stagnation alert is up
+  ltp_when: alert          # looks only while the console's stagnation alert is up (as the paper's operator is called);
+                           # stalled: whenever LTPs may drive. alert on three tuning evaluations: +1.4 to +2.3 points over
+                           # stalled, level with LTP-DRL (docs/results.md "The HM-DRL chooser, with paired noise")
   ltp_margin: 1.0          # m: overrides the system's target only when a shown one is >= 1 m nearer
-                           # (both chosen on the tuning range, docs/results.md "The HM-DRL chooser")
+                           # (chosen on the tuning range, docs/results.md "The HM-DRL chooser")
   ltp_sight: false         # true: ranks only the LTPs whose line passed the sight test (tuning range: +1.3 [-0.7, +3.3], not adopted)
