@@ -148,3 +148,35 @@ def test_first_engagement_tells_the_start_from_later():
     later["engaged"][4] = True
     assert first_engagement(later) == (4, False)
     assert first_engagement(later, start_radius=0.5) == (4, True)
+
+
+def test_trap_events_engagement_table_with_and_without_traces(tmp_path, capsys):
+    """--engagement: from traces the share of episodes an LTP drove in, the share first at
+    the start and the median first step; from episodes.csv alone only the share."""
+    import csv
+
+    from hmrl.evaluation import write_traces
+
+    from .conftest import load_script
+
+    start = _trace([0.0, 0.0, 0.05, 0.5, 1.0], (1, 0), False)
+    start["engaged"][2:] = True  # first at step 2, 0.05 m from the start
+    later = _trace([0.0, 0.2, 0.4, 0.6, 0.8], (1, 0), False)
+    later["engaged"][4] = True  # first at step 4, 0.8 m away
+    never = _trace([0.0, 0.1, 0.2, 0.3, 0.4], (1, 0), False)
+    traced, plain = tmp_path / "traced" / "eval_rooms", tmp_path / "plain" / "eval_rooms"
+    for folder, shares in ((traced, None), (plain, [0.5, 0.0, 0.0, 0.2])):
+        folder.mkdir(parents=True)
+        if shares is None:
+            write_traces([start, later, never], folder / "traces.npz")
+            continue
+        with open(folder / "episodes.csv", "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=["episode", "outcome", "ltp_share"])
+            w.writeheader()
+            w.writerows({"episode": j, "outcome": "success", "ltp_share": s}
+                        for j, s in enumerate(shares))
+    load_script("trap_events").main([f"a={traced.parent}", f"b={plain.parent}",
+                                     "--engagement", "--families", "rooms"])
+    out = capsys.readouterr().out
+    assert "| rooms | a | 3 | 66.7 | 33.3 | 3 |" in out
+    assert "| rooms | b | 4 | 50.0 |  |  |" in out
