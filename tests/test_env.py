@@ -321,11 +321,12 @@ def _rewards_and_poses_from(env, actions):
     return np.array(rewards), np.array(poses)
 
 
-def _episode_noise_env(n, seed=0, first=0):
+def _indexed_env(n, seed=0, first=0, stream="episode"):
+    """n robots on the evaluation scenarios first, first + 1, ... with the given noise stream."""
     from hmrl.envs.config import NoiseConfig
     from hmrl.evaluation import EvaluationScenarios
 
-    cfg = EnvConfig(noise=NoiseConfig(stream="episode"))
+    cfg = EnvConfig(noise=NoiseConfig(stream=stream))
     return LidarNavEnv(n, cfg, EvaluationScenarios(make_scenario_source(cfg.scenario), first),
                        seed=seed)
 
@@ -333,7 +334,7 @@ def _episode_noise_env(n, seed=0, first=0):
 def test_episode_noise_follows_the_scenario_not_the_robot():
     # noise.stream=episode: scenario 1 meets the same noise whether it is robot 1 of two or
     # robot 0 of a one-robot env whose range starts at 1; with the shared stream it does not
-    one, two = _episode_noise_env(1, first=1), _episode_noise_env(2)
+    one, two = _indexed_env(1, first=1), _indexed_env(2)
     a, b = one.reset(), two.reset()
     torch.testing.assert_close(a["lidar", "ranges"][0], b["lidar", "ranges"][1], rtol=0, atol=0)
     for _ in range(5):
@@ -342,28 +343,26 @@ def test_episode_noise_follows_the_scenario_not_the_robot():
         torch.testing.assert_close(a["pose"][0], b["pose"][1], rtol=0, atol=0)
         torch.testing.assert_close(a["lidar", "ranges"][0], b["lidar", "ranges"][1],
                                    rtol=0, atol=0)
-    other_seed = _episode_noise_env(1, seed=1, first=1).reset()
+    other_seed = _indexed_env(1, seed=1, first=1).reset()
     assert not torch.equal(other_seed["lidar", "ranges"][0], one.reset()["lidar", "ranges"][0])
-    from hmrl.evaluation import EvaluationScenarios
-
-    shared = [LidarNavEnv(k, EnvConfig(), EvaluationScenarios(make_scenario_source(
-        EnvConfig().scenario), first), seed=0).reset()["lidar", "ranges"][-1]
-        for k, first in ((1, 1), (2, 0))]
+    shared = [_indexed_env(k, first=first, stream="shared").reset()["lidar", "ranges"][-1]
+              for k, first in ((1, 1), (2, 0))]
     assert not torch.equal(*shared)
 
 
 def test_episode_noise_state_survives_a_checkpoint():
-    env = _episode_noise_env(2)
+    env = _indexed_env(2)
     td = env.reset()
     for _ in range(3):
         td = env.step(td.set("action", torch.full((2, 2), 0.3)))["next"]
     state = env.get_extra_state()
+
     def drive(e):
         return [e.step(td.clone().set("action", torch.full((2, 2), 0.3)))["next"]["lidar", "ranges"]
                 for _ in range(2)]
 
     ahead = drive(env)
-    again = _episode_noise_env(2, seed=5)
+    again = _indexed_env(2, seed=5)
     again.set_extra_state(state)
     replay = drive(again)
     torch.testing.assert_close(ahead, replay, rtol=0, atol=0)
