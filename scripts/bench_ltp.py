@@ -6,11 +6,16 @@ stack and the standard stack with ``LTPGoal`` first. Rounds are interleaved so t
 machine affects both alike; it prints the median ms per step of each and the median ratio,
 and the time spent inside ``LTPGoal`` itself (wrapped timer).
 
+``--floor`` adds a third env, the same stack with an ``LTPGoal`` whose update is replaced by
+its first output (sliced to the rows asked for): the cost of the transform's wiring alone
+(TorchRL's transform calls, the extra keys copied per step), a floor below which no faster
+update can bring the ratio.
+
 ``--ltp tuned`` times hmrl's defaults (``conf/ltp/tuned.yaml``: engagement after a stall,
 pulled-back points) instead of Table 1's settings (``paper``, the default).
 
 Run: ``python scripts/bench_ltp.py [--robots 1 8 25] [--rounds 5] [--seconds 1.0] [--seed 0]
-[--ltp paper|tuned]``.
+[--ltp paper|tuned] [--floor]``.
 """
 
 from __future__ import annotations
@@ -36,6 +41,8 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=1.0)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--ltp", choices=("paper", "tuned"), default="paper")
+    parser.add_argument("--floor", action="store_true",
+                        help="also time the stack with the update replaced by a constant")
     args = parser.parse_args()
     from hmrl.experiment import compose
 
@@ -53,12 +60,12 @@ def main() -> None:
     print(f"host: {platform.node()} ({platform.processor() or platform.machine()}), "
           f"torch threads 1, policy {'Basic-DRL' if actor.exists() else 'gap follower'}, "
           f"ltp={args.ltp}")
-    print(f"{'N':>4} {'plain ms/step':>14} {'LTP ms/step':>12} {'LTPGoal ms':>11} {'ratio':>6}")
+    header = f"{'N':>4} {'plain ms/step':>14} {'LTP ms/step':>12} {'LTPGoal ms':>11} {'ratio':>6}"
+    print(header + (f" {'floor ms/step':>14} {'floor ratio':>12}" if args.floor else ""))
     for n in args.robots:
-        plain = make_env(n, seed=args.seed)
-        ltp_env = make_env(n, seed=args.seed)
+        envs = {"plain": make_env(n, seed=args.seed), "ltp": make_env(n, seed=args.seed)}
         transform = LTPGoal(config)
-        ltp_env.insert_transform(0, transform)
+        envs["ltp"].insert_transform(0, transform)
         spent = [0.0]
         inner = transform._update
 
@@ -69,11 +76,16 @@ def main() -> None:
             return out
 
         transform._update = timed
-        states = {"plain": plain.reset(), "ltp": ltp_env.reset()}
-        per_round: dict[str, list[float]] = {"plain": [], "ltp": [], "inner": []}
+        if args.floor:
+            envs["floor"] = make_env(n, seed=args.seed)
+            constant = LTPGoal(config)
+            envs["floor"].insert_transform(0, constant)
+            constant._update = _constant_update(constant._update)
+        states = {name: env.reset() for name, env in envs.items()}
+        per_round: dict[str, list[float]] = {name: [] for name in (*envs, "inner")}
         with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
             for _ in range(args.rounds):
-                for name, env in (("plain", plain), ("ltp", ltp_env)):
+                for name, env in envs.items():
                     spent[0] = 0.0
                     steps, t0 = 0, time.perf_counter()
                     td = states[name]
@@ -84,13 +96,33 @@ def main() -> None:
                     states[name] = td
                     if name == "ltp":
                         per_round["inner"].append(1e3 * spent[0] / steps)
-        ratio = statistics.median(a / b for a, b in zip(per_round["ltp"], per_round["plain"],
-                                                        strict=True))
-        print(f"{n:>4} {statistics.median(per_round['plain']):>14.2f} "
-              f"{statistics.median(per_round['ltp']):>12.2f} "
-              f"{statistics.median(per_round['inner']):>11.2f} {ratio:>6.2f}")
-        plain.close()
-        ltp_env.close()
+
+        def ratio(name: str, rounds: dict[str, list[float]] = per_round) -> float:
+            return statistics.median(a / b for a, b in zip(rounds[name], rounds["plain"],
+                                                           strict=True))
+
+        line = (f"{n:>4} {statistics.median(per_round['plain']):>14.2f} "
+                f"{statistics.median(per_round['ltp']):>12.2f} "
+                f"{statistics.median(per_round['inner']):>11.2f} {ratio('ltp'):>6.2f}")
+        if args.floor:
+            line += f" {statistics.median(per_round['floor']):>14.2f} {ratio('floor'):>12.2f}"
+        print(line)
+        for env in envs.values():
+            env.close()
+
+
+def _constant_update(update):
+    """``update`` computed once (on the first, full-batch call), then its outputs sliced to
+    the rows each later call asks for: the transform's wiring without its work."""
+    cache: dict = {}
+
+    def constant(td, choice):
+        if "out" not in cache:
+            cache["out"] = update(td, choice)
+        rows = td.shape[0]
+        return {k: v[:rows] for k, v in cache["out"].items()}
+
+    return constant
 
 
 if __name__ == "__main__":
