@@ -22,8 +22,14 @@ start (:func:`hmrl.ltp.diagnosis.first_engagement`: taking over during the turn-
 the start), and the median step of the first engagement; folders evaluated without traces
 give only the first of these (from ``episodes.csv``) and leave the others blank.
 
+``--anatomy`` prints another table instead: per family and system, the times trapped, the
+median (and upper quartile) of each event's excursion (the farthest the robot got from where
+the 50-step window began, m), the median share of the window it moved less than 0.01 m a
+step (standing or turning in place), and the share it escaped: a near-threshold turn-round
+has an excursion just over 0.2 m, a mostly still window and an escape.
+
 Run: ``python scripts/trap_events.py LABEL=DIR[,DIR...] [LABEL=DIR ...]
-[--families cul_de_sac rooms ...] [--collisions | --engagement]
+[--families cul_de_sac rooms ...] [--collisions | --engagement | --anatomy]
 [--write docs/ltp.md --block trap_events]``
 (several folders per label: one per training seed, pooled).
 """
@@ -37,9 +43,10 @@ from pathlib import Path
 import numpy as np
 
 
-def _row(label: str, family: str, folders: list[Path]) -> str | None:
+def _events(family: str, folders: list[Path]) -> tuple[list[dict], int]:
+    """Every trap event of one family's traced episodes over ``folders``, and the episodes."""
     from hmrl.evaluation import read_traces
-    from hmrl.ltp.diagnosis import TRAP_KINDS, trap_events
+    from hmrl.ltp.diagnosis import trap_events
 
     events, episodes = [], 0
     for folder in folders:
@@ -49,6 +56,13 @@ def _row(label: str, family: str, folders: list[Path]) -> str | None:
         for trace in read_traces(path):
             events += trap_events(trace)
             episodes += 1
+    return events, episodes
+
+
+def _row(label: str, family: str, folders: list[Path]) -> str | None:
+    from hmrl.ltp.diagnosis import TRAP_KINDS
+
+    events, episodes = _events(family, folders)
     if not episodes:
         return None
     n = len(events)
@@ -62,6 +76,21 @@ def _row(label: str, family: str, folders: list[Path]) -> str | None:
     escaped = share(lambda e: e["escaped"])
     return (f"| {family} | {label} | {episodes} | {100 * n / episodes:.1f} | {kinds} | {ltp} | "
             f"{bearing} | {escaped} |")
+
+
+def _anatomy_row(label: str, family: str, folders: list[Path]) -> str | None:
+    events, episodes = _events(family, folders)
+    if not episodes:
+        return None
+    n = len(events)
+    if not n:
+        return f"| {family} | {label} | {episodes} | 0.0 |  |  |  |  |"
+    excursion = [e["excursion"] for e in events]
+    still = np.median([e["still"] for e in events])
+    escaped = 100 * sum(e["escaped"] for e in events) / n
+    return (f"| {family} | {label} | {episodes} | {100 * n / episodes:.1f} | "
+            f"{np.median(excursion):.2f} | {np.percentile(excursion, 75):.2f} | "
+            f"{100 * still:.0f} | {escaped:.0f} |")
 
 
 def _collision_row(label: str, family: str, folders: list[Path]) -> str | None:
@@ -127,6 +156,8 @@ def main(argv: list[str] | None = None) -> None:
                         help="count the collisions that ended turning in place instead")
     parser.add_argument("--engagement", action="store_true",
                         help="when LTPs first drove (at the start or later) instead")
+    parser.add_argument("--anatomy", action="store_true",
+                        help="how far the robot went and how long it stood in each event")
     parser.add_argument("--write", type=Path)
     parser.add_argument("--block", default="trap_events")
     args = parser.parse_args(argv)
@@ -140,6 +171,11 @@ def main(argv: list[str] | None = None) -> None:
         lines = ["| family | system | episodes | collisions | of them turning in place |",
                  "|---|---|---|---|---|"]
         make_row = _collision_row
+    elif args.anatomy:
+        lines = ["| family | system | episodes | times trapped / 100 ep | median excursion m | "
+                 "upper quartile m | median still share of the window % | escaped within 5 s % |",
+                 "|---|---|---|---|---|---|---|---|"]
+        make_row = _anatomy_row
     elif args.engagement:
         lines = ["| family | system | episodes | an LTP drove % | first at the start % | "
                  "median first step |", "|---|---|---|---|---|---|"]

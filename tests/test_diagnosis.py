@@ -98,6 +98,7 @@ def test_trap_events_tell_frozen_from_turning_and_back_and_forth():
     assert event["ltp_share"] == pytest.approx(40 / 51)
     assert event["bearing"] == pytest.approx(math.pi / 2)
     assert not event["escaped"]  # still there when the episode ends
+    assert event["excursion"] == 0.0 and event["still"] == 1.0
     leaves = still.copy()
     leaves[55:, 0] = 0.3 * np.arange(1, 7)  # drives off: 1.2 m from where it was flagged
     assert [e["escaped"] for e in trap_events({"pose": leaves, "target": target,
@@ -113,6 +114,14 @@ def test_trap_events_tell_frozen_from_turning_and_back_and_forth():
     shuttle[:51, 0] = out_and_back
     (event,) = trap_events({"pose": shuttle, "target": target, "engaged": engaged})
     assert event["kind"] == "back_and_forth" and event["step"] == 50
+    # 1 m out and back at 0.04 m a step: never still; the turn-round point 1 m away
+    assert event["excursion"] == pytest.approx(1.0) and event["still"] == 0.0
+    creep = still.copy()
+    creep[:, 0] = np.r_[np.zeros(30), np.linspace(0.0, 0.21, 21), np.full(10, 0.21)]
+    (event,) = trap_events({"pose": creep, "target": target, "engaged": engaged}, window=50,
+                           min_displacement=0.25)
+    assert event["excursion"] == pytest.approx(0.21)
+    assert event["still"] == pytest.approx(30 / 50)  # 30 steps unmoved, then 20 of 0.0105 m
     moving = still.copy()
     moving[:, 0] = 0.05 * np.arange(steps + 1)
     assert trap_events({"pose": moving, "target": target, "engaged": engaged}) == []
@@ -180,3 +189,29 @@ def test_trap_events_engagement_table_with_and_without_traces(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "| rooms | a | 3 | 66.7 | 33.3 | 3 |" in out
     assert "| rooms | b | 4 | 50.0 |  |  |" in out
+
+
+def test_trap_events_anatomy_table_by_hand(tmp_path, capsys):
+    """--anatomy: per family the times trapped, the median and upper-quartile excursion, the
+    median still share of the window and the share escaped; an episode without events
+    counts in the episodes only."""
+    from hmrl.evaluation import write_traces
+
+    from .conftest import load_script
+
+    # stands 45 steps, creeps 0.15 m over 5 (flagged at step 50: 0.15 m from pose 0), then
+    # drives off at 0.2 m a step (0.35 m from pose 1 at pose 51: one event)
+    creep = np.r_[np.zeros(46), 0.03 * np.arange(1, 6), 0.15 + 0.2 * np.arange(1, 11)]
+    cruise = 0.1 * np.arange(61)  # never flagged
+    folder = tmp_path / "run" / "eval_maze"
+    folder.mkdir(parents=True)
+    write_traces([_trace(creep, (5, 0), True), _trace(cruise, (5, 0), False)],
+                 folder / "traces.npz")
+    load_script("trap_events").main([f"a={folder.parent}", "--anatomy", "--families", "maze"])
+    out = capsys.readouterr().out
+    assert "| maze | a | 2 | 50.0 |" in out  # one event in two episodes
+    row = next(line for line in out.splitlines() if line.startswith("| maze | a |"))
+    cells = [c.strip() for c in row.strip("|").split("|")]
+    excursion, upper, still, escaped = float(cells[4]), float(cells[5]), cells[6], cells[7]
+    assert excursion == upper == 0.15
+    assert still == "90" and escaped == "100"  # 45 of 50 steps unmoved; 2 m away within 5 s

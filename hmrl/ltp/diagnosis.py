@@ -110,7 +110,8 @@ TRAP_KINDS = ("frozen", "turning", "back_and_forth")
 
 
 def trap_events(trace: dict, window: int = 50, min_displacement: float = 0.2,
-                turn: float = 1.0, escape: float = 1.0) -> list[dict]:
+                turn: float = 1.0, escape: float = 1.0, still_step: float = 0.01
+                ) -> list[dict]:
     """Each time an episode got trapped (a run of the local-optimum flag, recomputed from the
     poses with :func:`hmrl.metrics.stuck_flags`), what happened in the ``window`` steps
     before it was first flagged: ``kind`` is ``frozen`` (the robot stayed within
@@ -120,7 +121,10 @@ def trap_events(trace: dict, window: int = 50, min_displacement: float = 0.2,
     in which an LTP drove; ``bearing``: the mean |bearing| (rad, robot frame) of the target in
     force over the window; ``escaped``: the robot got ``escape`` m away from where it was
     flagged within the next ``window`` steps (it turned round and left, rather than staying
-    held or creeping just past the threshold and being flagged again)."""
+    held or creeping just past the threshold and being flagged again); ``excursion``: the
+    farthest (m) the robot got from where the window began; ``still``: the share of the
+    window's steps in which it moved less than ``still_step`` m (0.01 m a step of 0.1 s:
+    under 0.1 m/s, standing or turning in place)."""
     from hmrl.geometry import goal_polar
     from hmrl.metrics import stuck_flags
 
@@ -138,11 +142,14 @@ def trap_events(trace: dict, window: int = 50, min_displacement: float = 0.2,
                 else "frozen" if heading.max() - heading.min() < turn else "turning")
         bearing = np.abs(goal_polar(p, g)[:, 1])
         after = pose[t + 1:t + 2 + window, :2]
+        steps = np.linalg.norm(np.diff(p[:, :2], axis=0), axis=-1)
         events.append({"step": int(t + 1), "kind": kind,
                        "ltp_share": float(engaged[seg].mean()),
                        "bearing": float(bearing.mean()),
                        "escaped": bool(np.linalg.norm(after - after[0], axis=-1).max()
-                                       >= escape)})
+                                       >= escape),
+                       "excursion": float(np.linalg.norm(p[:, :2] - p[0, :2], axis=-1).max()),
+                       "still": float((steps < still_step).mean())})
     return events
 
 
