@@ -25,7 +25,7 @@ from hmrl.metrics import stick_deflection
 from hmrl.stack import build_stack
 
 __all__ = ["EVAL_NAMESPACE", "TRACE_KEYS", "EvaluationResult", "EvaluationScenarios", "evaluate",
-           "read_traces", "run_episode", "write_traces"]
+           "evaluated_scenarios", "read_traces", "run_episode", "write_traces"]
 
 #: Mixed into every evaluation scenario's seed; training seeds never contain it.
 EVAL_NAMESPACE = 0x45_56_41_4C  # "EVAL"
@@ -134,6 +134,21 @@ def read_traces(path: str | Path) -> list[dict]:
         off = data["offsets"]
         arrays = {k: data[k] for k in TRACE_KEYS}
     return [{k: v[off[e]:off[e + 1]] for k, v in arrays.items()} for e in range(len(off) - 1)]
+
+
+def evaluated_scenarios(eval_dir: str | Path, count: int) -> list[Scenario]:
+    """The first ``count`` scenarios an evaluation folder (an ``hmrl-eval`` / ``hmrl-bench``
+    ``eval_<arena>`` folder with its ``eval_config.json``) ran, in episode order: its env's
+    scenario source from its ``eval.first_scenario`` on, regenerated (arena, start, goal)."""
+    from hmrl.config import from_dict
+    from hmrl.training.config import RunConfig
+
+    path = Path(eval_dir) / "eval_config.json"
+    if not path.exists():
+        raise FileNotFoundError(f"{path} missing: not an hmrl evaluation folder")
+    run = from_dict(RunConfig, json.loads(path.read_text()))
+    source = EvaluationScenarios(make_scenario_source(run.env.scenario), run.eval.first_scenario)
+    return [source.sample(None) for _ in range(count)]
 
 
 def evaluate(

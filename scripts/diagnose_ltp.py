@@ -22,22 +22,8 @@ from collections import Counter
 from pathlib import Path
 
 
-def _scenarios(eval_dir: Path, count: int) -> list:
-    """The evaluated scenarios of one family folder (from its ``eval_config.json``)."""
-    from hmrl.config import from_dict
-    from hmrl.envs import make_scenario_source
-    from hmrl.evaluation import EvaluationScenarios
-    from hmrl.training.config import RunConfig
-
-    config = json.loads((eval_dir / "eval_config.json").read_text())
-    run = from_dict(RunConfig, config)
-    source = EvaluationScenarios(make_scenario_source(run.env.scenario),
-                                 run.eval.first_scenario)
-    return [source.sample(None) for _ in range(count)]
-
-
 def _family(ltp_dir: Path, plain_dir: Path, family: str):
-    from hmrl.evaluation import read_traces
+    from hmrl.evaluation import evaluated_scenarios, read_traces
     from hmrl.ltp.diagnosis import classify_failure
     from hmrl.reporting import read_csv
 
@@ -52,7 +38,7 @@ def _family(ltp_dir: Path, plain_dir: Path, family: str):
         raise SystemExit(f"error: {ltp_eval} and {plain_eval} hold different episode counts")
     traces, plain_traces = read_traces(ltp_eval / "traces.npz"), read_traces(
         plain_eval / "traces.npz")
-    scenarios = _scenarios(ltp_eval, len(ltp_rows))
+    scenarios = evaluated_scenarios(ltp_eval, len(ltp_rows))
     env = json.loads((ltp_eval / "eval_config.json").read_text())["env"]
     collision = float(env["termination"]["collision_range"])
     failures = []  # (episode, outcome, mechanism, plain solved it)

@@ -28,9 +28,14 @@ the 50-step window began, m), the median share of the window it moved less than 
 step (standing or turning in place), and the share it escaped: a near-threshold turn-round
 has an excursion just over 0.2 m, a mostly still window and an escape.
 
+``--figure OUT`` (with the trap tables) also draws, for every family and system, the
+episodes of the first ``--examples`` events (default 2), each up to 30 steps after it was
+flagged, on the true arena (:func:`hmrl.plots.ltp_episodes`; the evaluation's scenarios are
+regenerated from its ``eval_config.json``).
+
 Run: ``python scripts/trap_events.py LABEL=DIR[,DIR...] [LABEL=DIR ...]
 [--families cul_de_sac rooms ...] [--collisions | --engagement | --anatomy]
-[--write docs/ltp.md --block trap_events]``
+[--figure docs/figures/trap_events] [--examples 2] [--write docs/ltp.md --block trap_events]``
 (several folders per label: one per training seed, pooled).
 """
 
@@ -57,6 +62,34 @@ def _events(family: str, folders: list[Path]) -> tuple[list[dict], int]:
             events += trap_events(trace)
             episodes += 1
     return events, episodes
+
+
+def _panels(label: str, family: str, folders: list[Path], examples: int,
+            after: int = 30) -> list[dict]:
+    """Figure panels of the first ``examples`` trap events of one family and system: each
+    event's episode up to ``after`` steps past the step it was flagged."""
+    from hmrl.evaluation import evaluated_scenarios, read_traces
+    from hmrl.ltp.diagnosis import trap_events
+
+    panels = []
+    for folder in folders:
+        eval_dir = folder / f"eval_{family}"
+        traces = read_traces(eval_dir / "traces.npz")
+        scenarios = None
+        for j, trace in enumerate(traces):
+            events = trap_events(trace)
+            if not events:
+                continue
+            if scenarios is None:
+                scenarios = evaluated_scenarios(eval_dir, len(traces))
+            event = events[0]
+            cut = {k: v[:event["step"] + after + 1] for k, v in trace.items()}
+            panels.append({"arena": scenarios[j].arena, "goal": scenarios[j].goal,
+                           "trace": cut, "title": f"{family}, {label} ({folder.name}),\n"
+                           f"ep {j}: {event['kind'].replace('_', ' ')} at step {event['step']}"})
+            if len(panels) >= examples:
+                return panels
+    return panels
 
 
 def _row(label: str, family: str, folders: list[Path]) -> str | None:
@@ -158,9 +191,15 @@ def main(argv: list[str] | None = None) -> None:
                         help="when LTPs first drove (at the start or later) instead")
     parser.add_argument("--anatomy", action="store_true",
                         help="how far the robot went and how long it stood in each event")
+    parser.add_argument("--figure", default=None,
+                        help="also draw the first trap events (path without extension)")
+    parser.add_argument("--examples", type=int, default=2,
+                        help="events drawn per family and system")
     parser.add_argument("--write", type=Path)
     parser.add_argument("--block", default="trap_events")
     args = parser.parse_args(argv)
+    if args.figure and (args.collisions or args.engagement):
+        parser.error("--figure draws trap events: use it with the trap tables")
     runs = []
     for item in args.runs:
         label, sep, dirs = item.partition("=")
@@ -195,6 +234,14 @@ def main(argv: list[str] | None = None) -> None:
     print(table)
     if args.write:
         write_between_markers(args.write, table, args.block)
+    if args.figure:
+        from hmrl.plots import ltp_episodes
+
+        panels = [p for family in args.families for label, folders in runs
+                  for p in _panels(label, family, folders, args.examples)]
+        if panels:
+            for path in ltp_episodes(panels, args.figure):
+                print(f"wrote {path}")
 
 
 if __name__ == "__main__":

@@ -215,3 +215,40 @@ def test_trap_events_anatomy_table_by_hand(tmp_path, capsys):
     excursion, upper, still, escaped = float(cells[4]), float(cells[5]), cells[6], cells[7]
     assert excursion == upper == 0.15
     assert still == "90" and escaped == "100"  # 45 of 50 steps unmoved; 2 m away within 5 s
+    # --figure draws the event's episode on the arena of the scenario it ran (regenerated
+    # from eval_config.json); only with the trap tables
+    import json
+
+    from hmrl.config import to_dict
+    from hmrl.experiment import compose
+
+    (folder / "eval_config.json").write_text(json.dumps(to_dict(compose(["env=maze"]))))
+    load_script("trap_events").main([f"a={folder.parent}", "--families", "maze",
+                                     "--figure", str(tmp_path / "events")])
+    assert "wrote" in capsys.readouterr().out and (tmp_path / "events.png").stat().st_size
+    with pytest.raises(SystemExit):
+        load_script("trap_events").main([f"a={folder.parent}", "--collisions",
+                                         "--figure", str(tmp_path / "x")])
+
+
+def test_evaluated_scenarios_are_the_episodes_an_evaluation_ran(tmp_path):
+    """evaluated_scenarios regenerates, from an evaluation folder's eval_config.json, the
+    scenario of each episode: the traced start poses of an evaluation from scenario 5 on are
+    its starts, and a broken folder is refused by name."""
+    import json
+
+    from hmrl.config import to_dict
+    from hmrl.evaluation import evaluated_scenarios
+    from hmrl.experiment import compose
+
+    cfg = compose(["env=cul_de_sac", "eval.first_scenario=5"])
+    (tmp_path / "eval_config.json").write_text(json.dumps(to_dict(cfg)))
+    scenarios = evaluated_scenarios(tmp_path, 3)
+    assert [s.index for s in scenarios] == [5, 6, 7]
+    result = evaluate(GapFollowerPolicy(), cfg.env, epochs=1, episodes_per_epoch=3,
+                      num_robots=2, first_scenario=5, trace=True)
+    for scenario, trace in zip(scenarios, result.traces, strict=True):
+        np.testing.assert_allclose(trace["pose"][0, :2], scenario.start[:2], atol=1e-5)
+        np.testing.assert_allclose(trace["target"][0], scenario.goal, atol=1e-5)
+    with pytest.raises(FileNotFoundError, match="eval_config.json missing"):
+        evaluated_scenarios(tmp_path / "nothing", 1)
