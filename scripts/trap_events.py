@@ -25,8 +25,10 @@ give only the first of these (from ``episodes.csv``) and leave the others blank.
 ``--anatomy`` prints another table instead: per family and system, the times trapped, the
 median (and upper quartile) of each event's excursion (the farthest the robot got from where
 the 50-step window began, m), the median share of the window it moved less than 0.01 m a
-step (standing or turning in place), and the share it escaped: a near-threshold turn-round
-has an excursion just over 0.2 m, a mostly still window and an escape.
+step (standing or turning in place), the share in which the robot turned round (its
+heading swept more than 2.5 rad over the window and the 50 steps after) and the share it
+escaped: a turn-round in a dead end has an excursion near 0.2 m, a mostly still window, a
+reversal and an escape.
 
 ``--figure OUT`` (with the trap tables) also draws, for every family and system, the
 episodes of the first ``--examples`` events (default 2), each up to 30 steps after it was
@@ -117,13 +119,14 @@ def _anatomy_row(label: str, family: str, folders: list[Path]) -> str | None:
         return None
     n = len(events)
     if not n:
-        return f"| {family} | {label} | {episodes} | 0.0 |  |  |  |  |"
+        return f"| {family} | {label} | {episodes} | 0.0 |  |  |  |  |  |"
     excursion = [e["excursion"] for e in events]
     still = np.median([e["still"] for e in events])
+    turned = 100 * sum(e["turned_round"] for e in events) / n
     escaped = 100 * sum(e["escaped"] for e in events) / n
     return (f"| {family} | {label} | {episodes} | {100 * n / episodes:.1f} | "
             f"{np.median(excursion):.2f} | {np.percentile(excursion, 75):.2f} | "
-            f"{100 * still:.0f} | {escaped:.0f} |")
+            f"{100 * still:.0f} | {turned:.0f} | {escaped:.0f} |")
 
 
 def _collision_row(label: str, family: str, folders: list[Path]) -> str | None:
@@ -212,8 +215,8 @@ def main(argv: list[str] | None = None) -> None:
         make_row = _collision_row
     elif args.anatomy:
         lines = ["| family | system | episodes | times trapped / 100 ep | median excursion m | "
-                 "upper quartile m | median still share of the window % | escaped within 5 s % |",
-                 "|---|---|---|---|---|---|---|---|"]
+                 "upper quartile m | median still share of the window % | turned round % | "
+                 "escaped within 5 s % |", "|---|---|---|---|---|---|---|---|---|"]
         make_row = _anatomy_row
     elif args.engagement:
         lines = ["| family | system | episodes | an LTP drove % | first at the start % | "

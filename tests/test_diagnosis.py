@@ -114,6 +114,12 @@ def test_trap_events_tell_frozen_from_turning_and_back_and_forth():
     shuttle[:51, 0] = out_and_back
     (event,) = trap_events({"pose": shuttle, "target": target, "engaged": engaged})
     assert event["kind"] == "back_and_forth" and event["step"] == 50
+    assert not event["turned_round"]  # went back and forth without turning (heading 0)
+    reversal = shuttle.copy()
+    reversal[22:29, 2] = np.linspace(0.0, math.pi, 7)  # turns round near the far end
+    reversal[29:, 2] = math.pi  # and drives back along the same line
+    assert trap_events({"pose": reversal, "target": target, "engaged": engaged})[0][
+        "turned_round"]
     # 1 m out and back at 0.04 m a step: never still; the turn-round point 1 m away
     assert event["excursion"] == pytest.approx(1.0) and event["still"] == 0.0
     creep = still.copy()
@@ -212,9 +218,11 @@ def test_trap_events_anatomy_table_by_hand(tmp_path, capsys):
     assert "| maze | a | 2 | 50.0 |" in out  # one event in two episodes
     row = next(line for line in out.splitlines() if line.startswith("| maze | a |"))
     cells = [c.strip() for c in row.strip("|").split("|")]
-    excursion, upper, still, escaped = float(cells[4]), float(cells[5]), cells[6], cells[7]
+    excursion, upper, still = float(cells[4]), float(cells[5]), cells[6]
+    turned, escaped = cells[7], cells[8]
     assert excursion == upper == 0.15
     assert still == "90" and escaped == "100"  # 45 of 50 steps unmoved; 2 m away within 5 s
+    assert turned == "0"  # heading constant
     # --figure draws the event's episode on the arena of the scenario it ran (regenerated
     # from eval_config.json); only with the trap tables
     import json

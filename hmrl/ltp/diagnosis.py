@@ -110,8 +110,8 @@ TRAP_KINDS = ("frozen", "turning", "back_and_forth")
 
 
 def trap_events(trace: dict, window: int = 50, min_displacement: float = 0.2,
-                turn: float = 1.0, escape: float = 1.0, still_step: float = 0.01
-                ) -> list[dict]:
+                turn: float = 1.0, escape: float = 1.0, still_step: float = 0.01,
+                turn_round: float = 2.5) -> list[dict]:
     """Each time an episode got trapped (a run of the local-optimum flag, recomputed from the
     poses with :func:`hmrl.metrics.stuck_flags`), what happened in the ``window`` steps
     before it was first flagged: ``kind`` is ``frozen`` (the robot stayed within
@@ -124,7 +124,12 @@ def trap_events(trace: dict, window: int = 50, min_displacement: float = 0.2,
     held or creeping just past the threshold and being flagged again); ``excursion``: the
     farthest (m) the robot got from where the window began; ``still``: the share of the
     window's steps in which it moved less than ``still_step`` m (0.01 m a step of 0.1 s:
-    under 0.1 m/s, standing or turning in place)."""
+    under 0.1 m/s, standing or turning in place); ``turned_round``: the heading swept more than
+    ``turn_round`` rad (a reversal) over the window and the ``window`` steps after it.
+    Driving into a dead end, turning round in place and driving out along the same line is
+    flagged by the rule however fast the turn: by continuity some 50-step window begins on
+    the way in and ends on the way out at the same distance from the turning point (unless
+    the two lines lie more than ``min_displacement`` apart)."""
     from hmrl.geometry import goal_polar
     from hmrl.metrics import stuck_flags
 
@@ -149,7 +154,9 @@ def trap_events(trace: dict, window: int = 50, min_displacement: float = 0.2,
                        "escaped": bool(np.linalg.norm(after - after[0], axis=-1).max()
                                        >= escape),
                        "excursion": float(np.linalg.norm(p[:, :2] - p[0, :2], axis=-1).max()),
-                       "still": float((steps < still_step).mean())})
+                       "still": float((steps < still_step).mean()),
+                       "turned_round": bool(np.ptp(np.unwrap(
+                           pose[t + 1 - window:t + 2 + window, 2])) > turn_round)})
     return events
 
 
