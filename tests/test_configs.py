@@ -162,3 +162,19 @@ def test_algorithm_2_on_the_families_and_its_control_differ_only_in_the_ltps():
         100_000, 0.1, 0)
     assert to_dict(alg2) | {"ltp": None, "name": None} == to_dict(control) | {
         "ltp": None, "name": None}
+
+
+def test_the_mixed_100k_recipe_changes_only_the_env_and_the_budget():
+    from hmrl.experiment import compose as compose_run
+
+    new = to_dict(compose_run(["experiment=hmcdm_utd4_ln_mirror_mixed_100k"]))
+    old = to_dict(compose_run(["experiment=hmcdm_utd4_ln_mirror_30k"]))
+    mixed = to_dict(compose_run(["experiment=hmcdm_utd4_ln_mirror_30k", "env=mixed"]))
+    assert new["env"] == mixed["env"] != old["env"]
+    assert new["env"]["scenario"]["family"] == "mixed"
+    assert (new["train"].pop("total_frames"), old["train"].pop("total_frames")) == (100000, 30000)
+    assert new["train"].pop("eval_at_frames") == [10000, 30000, 100000]
+    old["train"].pop("eval_at_frames")
+    for run in (new, old):
+        run.pop("env"), run.pop("name")
+    assert new == old
