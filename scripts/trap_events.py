@@ -188,12 +188,13 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("runs", nargs="+", help="LABEL=DIR[,DIR...]")
     parser.add_argument("--families", nargs="+",
                         default=["cul_de_sac", "rooms", "office", "clutter", "maze"])
-    parser.add_argument("--collisions", action="store_true",
-                        help="count the collisions that ended turning in place instead")
-    parser.add_argument("--engagement", action="store_true",
-                        help="when LTPs first drove (at the start or later) instead")
-    parser.add_argument("--anatomy", action="store_true",
-                        help="how far the robot went and how long it stood in each event")
+    table_kind = parser.add_mutually_exclusive_group()
+    table_kind.add_argument("--collisions", action="store_true",
+                            help="count the collisions that ended turning in place instead")
+    table_kind.add_argument("--engagement", action="store_true",
+                            help="when LTPs first drove (at the start or later) instead")
+    table_kind.add_argument("--anatomy", action="store_true",
+                            help="how far the robot went and how long it stood in each event")
     parser.add_argument("--figure", default=None,
                         help="also draw the first trap events (path without extension)")
     parser.add_argument("--examples", type=int, default=2,
