@@ -115,13 +115,13 @@ def test_trap_events_tell_frozen_from_turning_and_back_and_forth():
     (event,) = trap_events({"pose": shuttle, "target": target, "engaged": engaged})
     assert event["kind"] == "back_and_forth" and event["step"] == 50
     assert not event["turned_round"]  # went back and forth without turning (heading 0)
+    # 1 m out and back at 0.04 m a step: never still; the turn-round point 1 m away
+    assert event["excursion"] == pytest.approx(1.0) and event["still"] == 0.0
     reversal = shuttle.copy()
     reversal[22:29, 2] = np.linspace(0.0, math.pi, 7)  # turns round near the far end
     reversal[29:, 2] = math.pi  # and drives back along the same line
-    assert trap_events({"pose": reversal, "target": target, "engaged": engaged})[0][
-        "turned_round"]
-    # 1 m out and back at 0.04 m a step: never still; the turn-round point 1 m away
-    assert event["excursion"] == pytest.approx(1.0) and event["still"] == 0.0
+    (event,) = trap_events({"pose": reversal, "target": target, "engaged": engaged})
+    assert event["turned_round"]
     creep = still.copy()
     creep[:, 0] = np.r_[np.zeros(30), np.linspace(0.0, 0.21, 21), np.full(10, 0.21)]
     (event,) = trap_events({"pose": creep, "target": target, "engaged": engaged}, window=50,
