@@ -1,5 +1,6 @@
 import csv
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -369,3 +370,88 @@ def test_evaluation_at_listed_budgets_survives_a_resume_and_collisions_add_up(tm
 def test_eval_at_frames_must_increase():
     with pytest.raises(ConfigError, match="eval_at_frames"):
         compose_run(*TINY, "train.eval_at_frames=[300,100]")
+
+
+def test_actor_average_decay_is_per_actor_update():
+    from hmrl.training.config import AlgoConfig
+
+    # 1000 frames at 4 updates a frame, the actor every 2nd: 2000 actor updates
+    algo = AlgoConfig(actor_average_frames=1000, utd_ratio=4.0, policy_delay=2)
+    assert algo.actor_average_decay() == pytest.approx(math.exp(-1 / 2000))
+    with pytest.raises(ValueError, match="not averaged"):
+        AlgoConfig().actor_average_decay()
+    for bad in (-1, True, 2.5):
+        with pytest.raises(ValueError, match="actor_average_frames"):
+            AlgoConfig(actor_average_frames=bad)
+
+
+def test_the_averaged_actor_is_the_moving_average_of_the_trained_one():
+    from torchrl.data import Bounded
+
+    from hmrl.training.config import AlgoConfig, ModelConfig
+    from hmrl.training.learner import Learner
+
+    algo = AlgoConfig(actor_average_frames=2, utd_ratio=1.0, policy_delay=1, batch_size=8,
+                      init_random_frames=0, buffer_size=100)
+    spec = Bounded(-1.0, 1.0, shape=(2,))
+    learner = Learner(spec, 24, ModelConfig(actor_widths=(8, 8), critic_widths=(8, 8)), algo)
+    assert learner.deployed_actor is learner.actor  # nothing averaged yet
+    gen = torch.Generator().manual_seed(0)
+    from tensordict import TensorDict
+
+    batch = TensorDict({
+        "observation": torch.rand(16, 24, generator=gen),
+        "action": torch.rand(16, 2, generator=gen) * 2 - 1,
+        ("next", "observation"): torch.rand(16, 24, generator=gen),
+        ("next", "reward"): torch.rand(16, 1, generator=gen),
+        ("next", "done"): torch.zeros(16, 1, dtype=torch.bool),
+        ("next", "terminated"): torch.zeros(16, 1, dtype=torch.bool)}, [16])
+    learner.observe(batch)
+    decay = math.exp(-1 / 2)  # 2 frames x 1 actor update a frame
+    expected = None
+    for _ in range(3):
+        learner.update()
+        now = {k: v.detach().clone() for k, v in learner.actor.state_dict().items()}
+        expected = now if expected is None else {
+            k: decay * expected[k] + (1 - decay) * now[k] for k in now}
+    deployed = learner.deployed_actor
+    assert deployed is not learner.actor
+    for k, v in deployed.state_dict().items():
+        torch.testing.assert_close(v, expected[k])
+    assert any(not torch.equal(v, learner.actor.state_dict()[k])
+               for k, v in deployed.state_dict().items())
+    # the average survives a state_dict round trip
+    other = Learner(spec, 24, ModelConfig(actor_widths=(8, 8), critic_widths=(8, 8)), algo)
+    other.load_state_dict(learner.state_dict())
+    for k, v in other.deployed_actor.state_dict().items():
+        torch.testing.assert_close(v, expected[k])
+
+
+def test_an_averaged_run_deploys_the_average_and_trains_as_without_it(tmp_path):
+    every = ["train.eval_every_frames=80", "train.total_frames=200"]
+    averaged = [*EVALS, *every, "algo.actor_average_frames=40"]
+    train(compose_run(*EVALS, *every), tmp_path / "plain")
+    train(compose_run(*averaged), tmp_path / "avg")
+    plain = load_checkpoint(tmp_path / "plain" / "checkpoints" / "last.pt")["learner"]
+    avg = load_checkpoint(tmp_path / "avg" / "checkpoints" / "last.pt")["learner"]
+    # the extra evaluation of the trained actor leaves training as it was
+    for k, v in plain["td3"]["loss"].items():
+        assert torch.equal(v, avg["td3"]["loss"][k]), k
+    online = list(csv.DictReader(open(tmp_path / "avg" / "evals_online.csv", newline="")))
+    assert [r["frames"] for r in online] == [r["frames"] for r in _evals(tmp_path / "avg")] \
+        == [r["frames"] for r in _evals(tmp_path / "plain")] == ["40", "120", "200"]
+    assert [r["success_rate"] for r in online] == \
+        [r["success_rate"] for r in _evals(tmp_path / "plain")]
+    # actor.pt holds the average, not the trained actor
+    deployed = load_checkpoint(tmp_path / "avg" / "actor.pt")["actor"]
+    average = {k.removeprefix("module."): v for k, v in avg["actor_average"].items()
+               if k.startswith("module.")}
+    trained = load_checkpoint(tmp_path / "plain" / "actor.pt")["actor"]
+    assert all(torch.equal(v, average[k]) for k, v in deployed.items())
+    assert any(not torch.equal(v, trained[k]) for k, v in deployed.items())
+    # a resumed run goes on with its average: every actor update of both parts counted
+    train(compose_run(*averaged, "train.total_frames=120"), tmp_path / "split")
+    train(compose_run(*averaged, "resume=true"), tmp_path / "split")
+    split = load_checkpoint(tmp_path / "split" / "checkpoints" / "last.pt")["learner"]
+    assert int(split["actor_average"]["n_averaged"]) == split["td3"]["updates"] // 2 > 0
+    assert len(list(csv.DictReader(open(tmp_path / "split" / "evals_online.csv")))) == 3

@@ -31,3 +31,4 @@ imitation_anneal_start: 0  # env frames the weight is held before the anneal beg
 n_steps: 1                 # > 1: n-step TD targets over the executed actions (hmrl.training.nstep); 1: TD3
 takeover_cost: 0.0         # > 0: subtracted from the reward of each step after which the operator takes over (HACO; hmrl.training.takeover)
 mirror_probability: 0.0    # > 0: that share of sampled transitions replaced by their left-right mirror image (hmrl.training.mirror; 0.5: symmetric batches)
+actor_average_frames: 0    # > 0: evaluate and save a moving average of the actor (time constant in env frames; the trained actor goes to evals_online.csv); 0: the last iterate, as in the paper

@@ -68,6 +68,10 @@ class AlgoConfig:
     ``mirror_probability`` > 0: each sampled transition is replaced by its left-right mirror
     image with that probability (:mod:`hmrl.training.mirror`; 0.5: symmetric batches). 0:
     off, as in the paper.
+    ``actor_average_frames`` > 0: the deployed actor (periodic evaluations, ``actor.pt``) is an
+    exponential moving average of the trained actor's parameters with that time constant in
+    env frames (:meth:`actor_average_decay`; Polyak averaging of the iterates); training and
+    exploration still use the trained actor. 0: off (the last iterate), as in the paper.
     """
 
     gamma: float = 0.99
@@ -102,6 +106,7 @@ class AlgoConfig:
     n_steps: int = 1
     takeover_cost: float = 0.0
     mirror_probability: float = 0.0
+    actor_average_frames: int = 0
 
     def __post_init__(self) -> None:
         if self.objective not in ("td3", "pvp"):
@@ -122,6 +127,11 @@ class AlgoConfig:
         if not (math.isfinite(self.mirror_probability) and 0 <= self.mirror_probability <= 1):
             raise ValueError(f"algo.mirror_probability is the share of sampled transitions "
                              f"mirrored, in [0, 1], got {self.mirror_probability}")
+        if isinstance(self.actor_average_frames, bool) \
+                or not isinstance(self.actor_average_frames, int) or self.actor_average_frames < 0:
+            raise ValueError(f"algo.actor_average_frames is the averaged actor's time constant "
+                             f"in env frames, an integer >= 0 (0: off), got "
+                             f"{self.actor_average_frames!r}")
         if self.takeover_cost and self.objective != "td3":
             raise ValueError(f"algo.takeover_cost={self.takeover_cost} is charged on the env "
                              f"reward; algo.objective={self.objective} learns without it: use "
@@ -155,6 +165,16 @@ class AlgoConfig:
                              f"got {self.buffer_storage!r}")
         if self.init_random_frames < 0 or self.sigma_end < 0 or self.sigma_init < 0:
             raise ValueError("algo.init_random_frames, sigma_init and sigma_end must be >= 0")
+
+    def actor_average_decay(self) -> float:
+        """The moving average's decay per actor update: ``exp(-1 / K)`` with ``K`` the actor
+        updates in ``actor_average_frames`` env frames (``utd_ratio / policy_delay`` a frame),
+        so an update's weight falls by e in that many frames. Needs
+        ``actor_average_frames`` > 0."""
+        if self.actor_average_frames <= 0:
+            raise ValueError("algo.actor_average_frames is 0: the actor is not averaged")
+        updates = self.actor_average_frames * self.utd_ratio / self.policy_delay
+        return math.exp(-1.0 / updates)
 
     def imitation_weight_at(self, frames: int) -> float:
         """The imitation term's weight after ``frames`` env frames (constant unless

@@ -140,7 +140,7 @@ class LiveTrainer:
     def close(self) -> dict:
         self.background.stop()
         cfg = self.cfg
-        save_policy(self.run_dir, cfg, self.learner.actor, self.frames)
+        save_policy(self.run_dir, cfg, self.learner.deployed_actor, self.frames)
         (self.run_dir / "config.json").write_text(json.dumps(to_dict(cfg), indent=2) + "\n")
         summary = write_summary(self.run_dir, cfg, self.frames, self.background.updates,
                                 self.episodes, time.perf_counter() - self._t0)

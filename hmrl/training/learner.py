@@ -7,6 +7,7 @@ from functools import partial
 
 import torch
 from tensordict import TensorDictBase
+from torch.optim.swa_utils import AveragedModel, get_ema_multi_avg_fn
 
 from hmrl.human.transforms import HMCDM_KEYS
 from hmrl.training.config import AlgoConfig, ModelConfig
@@ -48,7 +49,9 @@ class Learner:
     updates ``utd_ratio`` allows now; :meth:`update` runs one. ``state_dict()`` has everything
     but the buffers' content. With ``algo.objective="pvp"`` the transitions with the human in
     control also go into ``human_buffer``, which supplies ``algo.human_batch_share`` of each
-    batch once it holds any (:mod:`hmrl.training.pvp`).
+    batch once it holds any (:mod:`hmrl.training.pvp`). With ``algo.actor_average_frames``
+    > 0, :attr:`deployed_actor` is a moving average of the actor (torch's ``AveragedModel``),
+    updated after each actor update; :attr:`actor` is always the one trained.
     """
 
     def __init__(self, action_spec, state_dim: int, model: ModelConfig, algo: AlgoConfig,
@@ -78,12 +81,26 @@ class Learner:
             if algo.takeover_cost > 0:
                 reward_fn = partial(_charged_reward, cost=algo.takeover_cost)
             self.n_step = NStepWindow(algo.n_steps, algo.gamma, STORED_KEYS, reward_fn)
+        self.actor_average = None
+        if algo.actor_average_frames > 0:
+            self.actor_average = AveragedModel(
+                self.td3.actor, multi_avg_fn=get_ema_multi_avg_fn(algo.actor_average_decay()),
+                use_buffers=True)
         self.frames = 0
         self._debt = 0.0
 
     @property
     def actor(self) -> torch.nn.Module:
+        """The actor that TD3 trains (and that explores)."""
         return self.td3.actor
+
+    @property
+    def deployed_actor(self) -> torch.nn.Module:
+        """What evaluations run and ``actor.pt`` holds: the moving average of the actor once
+        it has seen an actor update (``algo.actor_average_frames`` > 0), else the actor."""
+        if self.actor_average is None or int(self.actor_average.n_averaged) == 0:
+            return self.td3.actor
+        return self.actor_average.module
 
     def observe(self, data: TensorDictBase) -> int:
         """Store the batch (its executed actions; with ``algo.n_steps`` > 1 its n-step
@@ -134,8 +151,11 @@ class Learner:
         if not claimed:
             self.claim()
         self.td3.loss.imitation_weight = self.algo.imitation_weight_at(self.frames)
-        return td3_update(self.td3, self.sample(), self.algo.policy_delay,
-                          update_actor=self.frames >= self.actor_freeze_frames)
+        metrics = td3_update(self.td3, self.sample(), self.algo.policy_delay,
+                             update_actor=self.frames >= self.actor_freeze_frames)
+        if self.actor_average is not None and "loss_actor" in metrics:
+            self.actor_average.update_parameters(self.td3.actor)
+        return metrics
 
     def sample(self) -> TensorDictBase:
         """A uniform batch of ``algo.batch_size`` transitions; with a non-empty human buffer,
@@ -154,6 +174,8 @@ class Learner:
                  "weight": None if self.weight is None else self.weight.state_dict()}
         if self.n_step is not None:
             state["n_step"] = self.n_step.state_dict()
+        if self.actor_average is not None:
+            state["actor_average"] = self.actor_average.state_dict()
         return state
 
     def load_state_dict(self, state: dict) -> None:
@@ -164,3 +186,8 @@ class Learner:
             self.weight.load_state_dict(state["weight"])
         if self.n_step is not None and state.get("n_step") is not None:
             self.n_step.load_state_dict(state["n_step"])
+        if self.actor_average is not None:
+            if state.get("actor_average") is None:
+                raise KeyError("algo.actor_average_frames > 0 but the checkpoint holds no "
+                               "averaged actor: it was written by a run without it")
+            self.actor_average.load_state_dict(state["actor_average"])

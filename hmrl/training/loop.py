@@ -36,6 +36,9 @@ from hmrl.training.td3 import dump_buffer, load_buffer
 __all__ = ["CHECKPOINT", "TrainingInterrupted", "save_policy", "train"]
 
 CHECKPOINT = "checkpoints/last.pt"
+#: with ``algo.actor_average_frames`` > 0, ``evals.csv`` evaluates the averaged actor and this
+#: file the trained one, on the same scenarios at the same frames
+ONLINE_EVALS = "evals_online.csv"
 
 METRIC_FIELDS = (
     "frames", "updates", "episodes", "wall_s", "episode_return", "success_rate",
@@ -71,6 +74,7 @@ class CsvLog:
         self._writer.writerows(kept)
         self._file.flush()
         self.rows = len(kept)
+        self.online: CsvLog | None = None  # evals.csv's companion for the trained actor
 
     def write(self, row: dict) -> None:
         self._writer.writerow({k: row.get(k, "") for k in self.fields})
@@ -252,7 +256,7 @@ class _Run:
         for old in run_dir.glob("buffer_dump*"):  # older dumps belong to no checkpoint
             if old.name != dump:
                 shutil.rmtree(old, ignore_errors=True)
-        save_policy(run_dir, cfg, self.learner.actor, self.counters["frames"])
+        save_policy(run_dir, cfg, self.learner.deployed_actor, self.counters["frames"])
 
     def load(self, path: Path) -> dict:
         """Restore what lives outside the collector; returns the checkpoint for
@@ -391,6 +395,8 @@ def _train(cfg: RunConfig, run_dir: Path, ckpt_path: Path) -> dict:
     log = MetricsLog(run_dir, cfg.logger.backend, keep_rows=run.metrics_rows,
                      families=tuple(sorted(scenario.mix)) if scenario.family == "mixed" else ())
     evals = CsvLog(run_dir / "evals.csv", EVAL_FIELDS, keep_rows=run.eval_rows)
+    if run.learner.actor_average is not None:  # the trained actor too, for the comparison
+        evals.online = CsvLog(run_dir / ONLINE_EVALS, EVAL_FIELDS, keep_rows=run.eval_rows)
     bar = _progress_bar(cfg, run.counters["frames"])
     try:
         with _StopOnSignal() as stop:
@@ -399,6 +405,8 @@ def _train(cfg: RunConfig, run_dir: Path, ckpt_path: Path) -> dict:
         collector.shutdown()
         log.close()
         evals.close()
+        if evals.online is not None:
+            evals.online.close()
         if bar is not None:
             bar.close()
     return _finish(cfg, run_dir, run)
@@ -469,30 +477,47 @@ def count_training_costs(counters: dict, data) -> None:
 
 def _periodic_eval(run: _Run, evals: CsvLog) -> float:
     """``train.eval_episodes`` deterministic episodes on fixed scenarios (``train.eval_seed``)
-    with the current actor (and the run's LTPs, without a human); one row in ``evals.csv``,
-    the success rate in the next log row.
+    with the deployed actor (and the run's LTPs, without a human); one row in ``evals.csv``,
+    the success rate in the next log row. With an averaged actor the trained one is evaluated
+    on the same episodes too (``evals_online.csv``), the global RNGs restored afterwards so
+    that training goes on as without it.
     Its time counts in ``eval_s``, not in the training time."""
-    cfg, counters = run.cfg, run.counters
+    cfg, counters, learner = run.cfg, run.counters, run.learner
     train_s, t0 = run.train_s, time.perf_counter()
-    k = cfg.train.eval_episodes
-    seed = cfg.seed if cfg.train.eval_seed is None else cfg.train.eval_seed
-    summary = evaluate(run.learner.actor, cfg.env, epochs=1, episodes_per_epoch=k,
-                       num_robots=min(k, cfg.eval.num_robots), seed=seed, ltp=cfg.ltp,
-                       first_scenario=cfg.train.eval_first_scenario).summary
+    summary = _evaluate_actor(cfg, learner.deployed_actor)
     run.window.eval_success = summary["success_rate"]
     if cfg.train.save_eval_actors:
-        save_policy(run.run_dir, cfg, run.learner.actor, counters["frames"],
+        save_policy(run.run_dir, cfg, learner.deployed_actor, counters["frames"],
                     name=f"actors/actor_{counters['frames']}.pt")
+    online = None
+    if evals.online is not None:
+        rng = rng_state()
+        online = _evaluate_actor(cfg, learner.actor)
+        set_rng_state(rng)
     counters["eval_s"] += time.perf_counter() - t0
-    evals.write({"frames": counters["frames"], "updates": run.learner.td3.updates,
-                 "train_s": round(train_s, 2), "eval_s": round(counters["eval_s"], 2),
-                 "episodes": k, **{f"{o}_rate": summary[f"{o}_rate"]
-                                   for o in ("success", "collision", "timeout")},
-                 "training_collisions": counters["collisions"],
-                 "human_steps": counters["human_steps"],
-                 "takeover_share": (round(counters["human_steps"] / counters["operator_steps"], 4)
-                                    if counters["operator_steps"] else "")})
+    row = {"frames": counters["frames"], "updates": learner.td3.updates,
+           "train_s": round(train_s, 2), "eval_s": round(counters["eval_s"], 2),
+           "episodes": cfg.train.eval_episodes,
+           "training_collisions": counters["collisions"], "human_steps": counters["human_steps"],
+           "takeover_share": (round(counters["human_steps"] / counters["operator_steps"], 4)
+                              if counters["operator_steps"] else "")}
+    evals.write({**row, **_outcome_rates(summary)})
+    if online is not None:
+        evals.online.write({**row, **_outcome_rates(online)})
     return summary["success_rate"]
+
+
+def _evaluate_actor(cfg: RunConfig, actor: torch.nn.Module) -> dict:
+    """The periodic evaluation's summary for ``actor``."""
+    k = cfg.train.eval_episodes
+    seed = cfg.seed if cfg.train.eval_seed is None else cfg.train.eval_seed
+    return evaluate(actor, cfg.env, epochs=1, episodes_per_epoch=k,
+                    num_robots=min(k, cfg.eval.num_robots), seed=seed, ltp=cfg.ltp,
+                    first_scenario=cfg.train.eval_first_scenario).summary
+
+
+def _outcome_rates(summary: dict) -> dict:
+    return {f"{o}_rate": summary[f"{o}_rate"] for o in ("success", "collision", "timeout")}
 
 
 def _log_row(log: MetricsLog, window, counters: dict, learner: Learner, bar) -> None:
