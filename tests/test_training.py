@@ -386,6 +386,7 @@ def test_actor_average_decay_is_per_actor_update():
 
 
 def test_the_averaged_actor_is_the_moving_average_of_the_trained_one():
+    from tensordict import TensorDict
     from torchrl.data import Bounded
 
     from hmrl.training.config import AlgoConfig, ModelConfig
@@ -397,8 +398,6 @@ def test_the_averaged_actor_is_the_moving_average_of_the_trained_one():
     learner = Learner(spec, 24, ModelConfig(actor_widths=(8, 8), critic_widths=(8, 8)), algo)
     assert learner.deployed_actor is learner.actor  # nothing averaged yet
     gen = torch.Generator().manual_seed(0)
-    from tensordict import TensorDict
-
     batch = TensorDict({
         "observation": torch.rand(16, 24, generator=gen),
         "action": torch.rand(16, 2, generator=gen) * 2 - 1,
@@ -425,6 +424,11 @@ def test_the_averaged_actor_is_the_moving_average_of_the_trained_one():
     other.load_state_dict(learner.state_dict())
     for k, v in other.deployed_actor.state_dict().items():
         torch.testing.assert_close(v, expected[k])
+    # a learner that averages refuses a state without an average, naming the option
+    state = learner.state_dict()
+    del state["actor_average"]
+    with pytest.raises(KeyError, match="actor_average_frames"):
+        other.load_state_dict(state)
 
 
 def test_an_averaged_run_deploys_the_average_and_trains_as_without_it(tmp_path):
