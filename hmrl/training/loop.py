@@ -74,7 +74,6 @@ class CsvLog:
         self._writer.writerows(kept)
         self._file.flush()
         self.rows = len(kept)
-        self.online: CsvLog | None = None  # evals.csv's companion for the trained actor
 
     def write(self, row: dict) -> None:
         self._writer.writerow({k: row.get(k, "") for k in self.fields})
@@ -395,25 +394,26 @@ def _train(cfg: RunConfig, run_dir: Path, ckpt_path: Path) -> dict:
     log = MetricsLog(run_dir, cfg.logger.backend, keep_rows=run.metrics_rows,
                      families=tuple(sorted(scenario.mix)) if scenario.family == "mixed" else ())
     evals = CsvLog(run_dir / "evals.csv", EVAL_FIELDS, keep_rows=run.eval_rows)
-    if run.learner.actor_average is not None:  # the trained actor too, for the comparison
-        evals.online = CsvLog(run_dir / ONLINE_EVALS, EVAL_FIELDS, keep_rows=run.eval_rows)
+    online_evals = None  # with an averaged actor, the trained one too, for the comparison
+    if run.learner.actor_average is not None:
+        online_evals = CsvLog(run_dir / ONLINE_EVALS, EVAL_FIELDS, keep_rows=run.eval_rows)
     bar = _progress_bar(cfg, run.counters["frames"])
     try:
         with _StopOnSignal() as stop:
-            _collect_and_learn(run, collector, log, evals, bar, stop)
+            _collect_and_learn(run, collector, log, evals, bar, stop, online_evals)
     finally:
         collector.shutdown()
         log.close()
         evals.close()
-        if evals.online is not None:
-            evals.online.close()
+        if online_evals is not None:
+            online_evals.close()
         if bar is not None:
             bar.close()
     return _finish(cfg, run_dir, run)
 
 
 def _collect_and_learn(run: _Run, collector, log: MetricsLog, evals: CsvLog, bar,
-                       stop=None) -> None:
+                       stop=None, online_evals: CsvLog | None = None) -> None:
     tc, learner, window, counters = run.cfg.train, run.learner, run.window, run.counters
     t_start = time.perf_counter() - counters["wall_s"]
     t_env = time.perf_counter()
@@ -437,7 +437,7 @@ def _collect_and_learn(run: _Run, collector, log: MetricsLog, evals: CsvLog, bar
         at_budget = tc.eval_episodes and run.cadence["eval_at"].due(counters["frames"])
         good_enough = False
         if by_frames or by_time or at_budget:
-            success = _periodic_eval(run, evals)
+            success = _periodic_eval(run, evals, online_evals)
             counters["wall_s"] = time.perf_counter() - t_start
             good_enough = 0 < tc.stop_at_eval_success <= success
         if run.cadence["log"].due(counters["frames"]):
@@ -475,12 +475,12 @@ def count_training_costs(counters: dict, data) -> None:
         counters["operator_steps"] += data["human", "active"].numel()
 
 
-def _periodic_eval(run: _Run, evals: CsvLog) -> float:
+def _periodic_eval(run: _Run, evals: CsvLog, online_evals: CsvLog | None = None) -> float:
     """``train.eval_episodes`` deterministic episodes on fixed scenarios (``train.eval_seed``)
     with the deployed actor (and the run's LTPs, without a human); one row in ``evals.csv``,
-    the success rate in the next log row. With an averaged actor the trained one is evaluated
-    on the same episodes too (``evals_online.csv``), the global RNGs restored afterwards so
-    that training goes on as without it.
+    the success rate in the next log row. With ``online_evals`` (an averaged actor) the trained
+    one is evaluated on the same episodes too (``evals_online.csv``), the global RNGs restored
+    afterwards so that training goes on as without it.
     Its time counts in ``eval_s``, not in the training time."""
     cfg, counters, learner = run.cfg, run.counters, run.learner
     train_s, t0 = run.train_s, time.perf_counter()
@@ -490,7 +490,7 @@ def _periodic_eval(run: _Run, evals: CsvLog) -> float:
         save_policy(run.run_dir, cfg, learner.deployed_actor, counters["frames"],
                     name=f"actors/actor_{counters['frames']}.pt")
     online = None
-    if evals.online is not None:
+    if online_evals is not None:
         rng = rng_state()
         online = _evaluate_actor(cfg, learner.actor)
         set_rng_state(rng)
@@ -503,7 +503,7 @@ def _periodic_eval(run: _Run, evals: CsvLog) -> float:
                               if counters["operator_steps"] else "")}
     evals.write({**row, **_outcome_rates(summary)})
     if online is not None:
-        evals.online.write({**row, **_outcome_rates(online)})
+        online_evals.write({**row, **_outcome_rates(online)})
     return summary["success_rate"]
 
 
