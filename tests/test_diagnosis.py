@@ -260,3 +260,69 @@ def test_evaluated_scenarios_are_the_episodes_an_evaluation_ran(tmp_path):
         np.testing.assert_allclose(trace["target"][0], scenario.goal, atol=1e-5)
     with pytest.raises(FileNotFoundError, match="eval_config.json missing"):
         evaluated_scenarios(tmp_path / "nothing", 1)
+
+
+def test_first_divergence_by_hand():
+    """The first step two traces drive to different targets, the pose there and how long
+    the first trace held its target; None while they agree."""
+    from hmrl.ltp.diagnosis import first_divergence
+
+    base = _trace([0.0, 0.1, 0.2, 0.3, 0.4, 0.5], (5, 0), True)
+    pressed = {k: v.copy() for k, v in base.items()}
+    pressed["target"][3:5] = (1.0, 2.0)  # a press at step 3, held 2 steps, then another point
+    pressed["target"][5] = (4.0, 4.0)
+    record = first_divergence(pressed, base)
+    assert record["step"] == 3 and record["hold"] == 2
+    np.testing.assert_allclose(record["pose"], (0.3, 0.0))
+    np.testing.assert_allclose(record["target"], (1.0, 2.0))
+    np.testing.assert_allclose(record["other_target"], (5.0, 0.0))
+    held = {k: v.copy() for k, v in base.items()}
+    held["target"][4:] = (1.0, 2.0)  # held to the end of the episode
+    assert first_divergence(held, base)["hold"] == 2
+    assert first_divergence(base, {k: v[:3] for k, v in base.items()}) is None
+
+
+def test_compare_choices_counts_blocked_lines_on_the_true_arena(tmp_path, capsys):
+    """compare_choices: over the episodes one system solved and the other did not, how
+    often each system's target there lay behind an obstacle (the straight line from the
+    robot nearer than the collision distance), on the arena the evaluation ran."""
+    import csv
+    import json
+
+    from hmrl.config import to_dict
+    from hmrl.evaluation import write_traces
+    from hmrl.experiment import compose
+
+    from .conftest import load_script
+
+    world = tmp_path / "wall.yaml"  # a wall x in [1.9, 2.1], y in [-1, 1], as WALL
+    world.write_text("name: wall\nsize: [12, 12]\nobstacles:\n"
+                     "  - {type: box, center: [2.0, 0.0], size: [0.2, 2.0]}\n")
+    config = json.dumps(to_dict(compose([f"env.scenario.map_file={world}"])))
+    behind, beside = (4.0, 0.0), (0.0, 3.0)  # the first through the wall, the second clear
+    a = _trace([0.0, 0.1, 0.2, 0.3], (5, 0), True)
+    b = {k: v.copy() for k, v in a.items()}
+    a["target"][1:], b["target"][1:] = behind, beside  # episode 0: only b solved
+    c = _trace([0.0, 0.1, 0.2, 0.3], (5, 0), True)
+    d = {k: v.copy() for k, v in c.items()}
+    c["target"][2:], d["target"][2:] = beside, behind  # episode 1: only a solved
+    same = _trace([0.0, 0.1, 0.2, 0.3], (5, 0), True)  # episode 2: both solved
+    for name, traces, outcomes in (("a", [a, c, same], ["collision", "success", "success"]),
+                                   ("b", [b, d, same], ["success", "timeout", "success"])):
+        folder = tmp_path / name / "eval_rooms"
+        folder.mkdir(parents=True)
+        write_traces(traces, folder / "traces.npz")
+        (folder / "eval_config.json").write_text(config)
+        with open(folder / "episodes.csv", "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=["episode", "outcome"])
+            w.writeheader()
+            w.writerows({"episode": j, "outcome": o} for j, o in enumerate(outcomes))
+    load_script("compare_choices").main(["--a", str(tmp_path / "a"), "--b", str(tmp_path / "b"),
+                                         "--families", "rooms"])
+    out = capsys.readouterr().out
+    # only a solved: 1, a's line clear, b's blocked, a held 2 steps; only b solved: 1, a's
+    # line blocked, b's clear, a held 3 steps
+    assert "| rooms | 3 | 1 | 0 of 1 | 1 of 1 | 2 | 1 | 1 of 1 | 0 of 1 | 3 |" in out
+    with pytest.raises(SystemExit):  # one folder each per seed
+        load_script("compare_choices").main(["--a", str(tmp_path / "a"), "--b",
+                                             str(tmp_path / "b"), str(tmp_path / "b")])

@@ -33,7 +33,7 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["MECHANISMS", "TRAP_KINDS", "classify_failure", "ends_turning_in_place",
-           "segment_clearance", "target_returns", "trap_events"]
+           "first_divergence", "segment_clearance", "target_returns", "trap_events"]
 
 MECHANISMS = ("target_at_obstacle", "line_clips_obstacle", "ltp_other", "goal_drove",
               "target_oscillation", "trapped", "too_slow")
@@ -188,3 +188,22 @@ def first_engagement(trace: dict, start_radius: float = 0.3) -> tuple[int | None
     pose = np.asarray(trace["pose"], float)
     moved = np.linalg.norm(pose[:step + 1, :2] - pose[0, :2], axis=-1).max()
     return step, bool(moved < start_radius)
+
+
+def first_divergence(trace: dict, other: dict, tol: float = 1e-6) -> dict | None:
+    """Where two traces of the same episode (same scenario and noise, e.g. HM-DRL and
+    LTP-DRL with ``env.noise.stream=episode``) first drive to different targets: ``step``
+    (the first step whose targets in force differ by more than ``tol`` m), ``pose`` (the
+    robot's world-frame x, y there, m, in ``trace``), ``target`` / ``other_target`` (world
+    xy, m) and ``hold`` (steps ``trace`` kept its target from then on). None where the
+    targets agree over the steps both traces have."""
+    a, b = np.asarray(trace["target"], float), np.asarray(other["target"], float)
+    n = min(len(a), len(b))
+    differs = np.linalg.norm(a[:n] - b[:n], axis=-1) > tol
+    if not differs.any():
+        return None
+    step = int(np.argmax(differs))
+    same = np.linalg.norm(a[step:] - a[step], axis=-1) <= tol
+    hold = int(np.argmin(same)) if not same.all() else len(same)
+    return {"step": step, "pose": np.asarray(trace["pose"], float)[step, :2],
+            "target": a[step], "other_target": b[step], "hold": hold}
