@@ -14,4 +14,7 @@ simulated:
                            # stalled, level with LTP-DRL (docs/results.md "The HM-DRL chooser, with paired noise")
   ltp_margin: 1.0          # m: overrides the system's target only when a shown one is >= 1 m nearer
                            # (chosen on the tuning range, docs/results.md "The HM-DRL chooser")
-  ltp_sight: false         # true: ranks only the LTPs whose line passed the sight test (tuning range: +1.3 [-0.7, +3.3], not adopted)
+  ltp_sight: true          # ranks only the LTPs whose line passed the sight test (when any did): without it 32 of the 35
+                           # maze episodes it lost against LTP-DRL began with a press for a point behind a wall;
+                           # tuning range, five 30k policies: +0.6 over the person without it, level with LTP-DRL
+                           # (docs/results.md "The person's line test")
