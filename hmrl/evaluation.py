@@ -25,7 +25,8 @@ from hmrl.metrics import stick_deflection
 from hmrl.stack import build_stack
 
 __all__ = ["EVAL_NAMESPACE", "TRACE_KEYS", "EvaluationResult", "EvaluationScenarios", "evaluate",
-           "evaluated_scenarios", "read_traces", "run_episode", "write_traces"]
+           "TracedPair", "evaluated_scenarios", "read_traced_pair", "read_traces", "run_episode",
+           "write_traces"]
 
 #: Mixed into every evaluation scenario's seed; training seeds never contain it.
 EVAL_NAMESPACE = 0x45_56_41_4C  # "EVAL"
@@ -149,6 +150,41 @@ def evaluated_scenarios(eval_dir: str | Path, count: int) -> list[Scenario]:
     run = from_dict(RunConfig, json.loads(path.read_text()))
     source = EvaluationScenarios(make_scenario_source(run.env.scenario), run.eval.first_scenario)
     return [source.sample(None) for _ in range(count)]
+
+
+@dataclass
+class TracedPair:
+    """Two evaluations of the same episodes (:func:`read_traced_pair`): their
+    ``episodes.csv`` rows and traces (episode order), the scenarios they ran and the env's
+    collision distance (m)."""
+
+    rows: list[dict]
+    other_rows: list[dict]
+    traces: list[dict]
+    other_traces: list[dict]
+    scenarios: list[Scenario]
+    collision_distance: float
+
+
+def read_traced_pair(eval_dir: str | Path, other_dir: str | Path) -> TracedPair:
+    """Reads two ``eval_<arena>`` folders evaluated with ``eval.trace=true`` on the same
+    scenarios (the first one's ``eval_config.json`` regenerates them); refuses, by name, a
+    folder without traces and two folders with different episode counts."""
+    from hmrl.reporting import read_csv
+
+    eval_dir, other_dir = Path(eval_dir), Path(other_dir)
+    for folder in (eval_dir, other_dir):
+        if not (folder / "traces.npz").exists():
+            raise FileNotFoundError(f"{folder}/traces.npz missing: evaluate with "
+                                    f"eval.trace=true")
+    rows, other_rows = read_csv(eval_dir / "episodes.csv"), read_csv(other_dir / "episodes.csv")
+    if len(rows) != len(other_rows):
+        raise ValueError(f"{eval_dir} and {other_dir} hold different episode counts")
+    env = json.loads((eval_dir / "eval_config.json").read_text())["env"]
+    return TracedPair(rows, other_rows, read_traces(eval_dir / "traces.npz"),
+                      read_traces(other_dir / "traces.npz"),
+                      evaluated_scenarios(eval_dir, len(rows)),
+                      float(env["termination"]["collision_range"]))
 
 
 def evaluate(

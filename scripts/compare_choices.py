@@ -19,7 +19,6 @@ Run: ``python scripts/compare_choices.py --a DIR [DIR ...] --b DIR [DIR ...]
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
@@ -29,35 +28,26 @@ import numpy as np
 def _pairs(a_dir: Path, b_dir: Path, family: str):
     """(A's divergence record or None, A solved, B solved, collision distance) per episode
     where exactly one of the two solved it, and the episode count."""
-    from hmrl.evaluation import evaluated_scenarios, read_traces
+    from hmrl.evaluation import read_traced_pair
     from hmrl.ltp.diagnosis import first_divergence, segment_clearance
-    from hmrl.reporting import read_csv
 
-    a_eval, b_eval = a_dir / f"eval_{family}", b_dir / f"eval_{family}"
-    for folder in (a_eval, b_eval):
-        if not (folder / "traces.npz").exists():
-            raise SystemExit(f"error: {folder}/traces.npz missing: evaluate with "
-                             f"eval.trace=true")
-    a_rows, b_rows = read_csv(a_eval / "episodes.csv"), read_csv(b_eval / "episodes.csv")
-    if len(a_rows) != len(b_rows):
-        raise SystemExit(f"error: {a_eval} and {b_eval} hold different episode counts")
-    a_traces, b_traces = read_traces(a_eval / "traces.npz"), read_traces(b_eval / "traces.npz")
-    scenarios = evaluated_scenarios(a_eval, len(a_rows))
-    env = json.loads((a_eval / "eval_config.json").read_text())["env"]
-    collision = float(env["termination"]["collision_range"])
+    try:
+        pair = read_traced_pair(a_dir / f"eval_{family}", b_dir / f"eval_{family}")
+    except (FileNotFoundError, ValueError) as error:
+        raise SystemExit(f"error: {error}") from None
     out = []
-    for j, (a, b) in enumerate(zip(a_rows, b_rows, strict=True)):
+    for j, (a, b) in enumerate(zip(pair.rows, pair.other_rows, strict=True)):
         a_ok, b_ok = a["outcome"] == "success", b["outcome"] == "success"
         if a_ok == b_ok:
             continue
-        record = first_divergence(a_traces[j], b_traces[j])
+        record = first_divergence(pair.traces[j], pair.other_traces[j])
         if record is not None:
-            arena = scenarios[j].arena
+            arena = pair.scenarios[j].arena
             record["clear"] = segment_clearance(arena, record["pose"], record["target"])
             record["other_clear"] = segment_clearance(arena, record["pose"],
                                                       record["other_target"])
-        out.append((record, a_ok, b_ok, collision))
-    return out, len(a_rows)
+        out.append((record, a_ok, b_ok, pair.collision_distance))
+    return out, len(pair.rows)
 
 
 def _cells(records: list) -> tuple[str, str, str]:

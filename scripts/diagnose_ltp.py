@@ -16,39 +16,27 @@ Run: ``python scripts/diagnose_ltp.py --ltp DIR [DIR ...] --plain DIR [DIR ...]
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from collections import Counter
 from pathlib import Path
 
 
 def _family(ltp_dir: Path, plain_dir: Path, family: str):
-    from hmrl.evaluation import evaluated_scenarios, read_traces
+    from hmrl.evaluation import read_traced_pair
     from hmrl.ltp.diagnosis import classify_failure
-    from hmrl.reporting import read_csv
 
-    ltp_eval, plain_eval = ltp_dir / f"eval_{family}", plain_dir / f"eval_{family}"
-    for folder in (ltp_eval, plain_eval):
-        if not (folder / "traces.npz").exists():
-            raise SystemExit(f"error: {folder}/traces.npz missing: evaluate with "
-                             f"eval.trace=true")
-    ltp_rows, plain_rows = read_csv(ltp_eval / "episodes.csv"), read_csv(
-        plain_eval / "episodes.csv")
-    if len(ltp_rows) != len(plain_rows):
-        raise SystemExit(f"error: {ltp_eval} and {plain_eval} hold different episode counts")
-    traces, plain_traces = read_traces(ltp_eval / "traces.npz"), read_traces(
-        plain_eval / "traces.npz")
-    scenarios = evaluated_scenarios(ltp_eval, len(ltp_rows))
-    env = json.loads((ltp_eval / "eval_config.json").read_text())["env"]
-    collision = float(env["termination"]["collision_range"])
+    try:
+        pair = read_traced_pair(ltp_dir / f"eval_{family}", plain_dir / f"eval_{family}")
+    except (FileNotFoundError, ValueError) as error:
+        raise SystemExit(f"error: {error}") from None
     failures = []  # (episode, outcome, mechanism, plain solved it)
-    for j, (row, plain) in enumerate(zip(ltp_rows, plain_rows, strict=True)):
+    for j, (row, plain) in enumerate(zip(pair.rows, pair.other_rows, strict=True)):
         if row["outcome"] == "success":
             continue
-        mechanism = classify_failure(scenarios[j].arena, traces[j], row["outcome"],
-                                     collision_distance=collision)
+        mechanism = classify_failure(pair.scenarios[j].arena, pair.traces[j], row["outcome"],
+                                     collision_distance=pair.collision_distance)
         failures.append((j, row["outcome"], mechanism, plain["outcome"] == "success"))
-    return failures, traces, plain_traces, scenarios, len(ltp_rows)
+    return failures, pair.traces, pair.other_traces, pair.scenarios, len(pair.rows)
 
 
 def main(argv: list[str] | None = None) -> int:

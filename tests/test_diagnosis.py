@@ -326,3 +326,15 @@ def test_compare_choices_counts_blocked_lines_on_the_true_arena(tmp_path, capsys
     with pytest.raises(SystemExit):  # one folder each per seed
         load_script("compare_choices").main(["--a", str(tmp_path / "a"), "--b",
                                              str(tmp_path / "b"), str(tmp_path / "b")])
+    # the shared reader refuses folders without traces and folders that do not pair
+    from hmrl.evaluation import read_traced_pair
+
+    pair = read_traced_pair(tmp_path / "a" / "eval_rooms", tmp_path / "b" / "eval_rooms")
+    assert len(pair.traces) == 3 and pair.collision_distance == 0.35
+    assert [r["outcome"] for r in pair.other_rows] == ["success", "timeout", "success"]
+    (tmp_path / "b" / "eval_rooms" / "episodes.csv").write_text("episode,outcome\n0,success\n")
+    with pytest.raises(ValueError, match="different episode counts"):
+        read_traced_pair(tmp_path / "a" / "eval_rooms", tmp_path / "b" / "eval_rooms")
+    (tmp_path / "a" / "eval_rooms" / "traces.npz").unlink()
+    with pytest.raises(FileNotFoundError, match="eval.trace=true"):
+        read_traced_pair(tmp_path / "a" / "eval_rooms", tmp_path / "b" / "eval_rooms")
